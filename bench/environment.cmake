@@ -1,4 +1,4 @@
-# Environment benchmarks: ns per call of the models the vehicles call every step.
+# Environment benchmarks: ns per call of the models (those a vehicle calls every tick and the rest).
 # Run: formsim-bench-environment (Google Benchmark options apply, e.g. --benchmark_filter=Igrf).
 file(GLOB FORMSIM_ENVIRONMENT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/environment/*.cpp)
 if(TARGET environment AND FORMSIM_ENVIRONMENT_BENCH_SOURCES)

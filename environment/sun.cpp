@@ -11,7 +11,8 @@
 namespace formsim::environment {
 namespace {
 
-constexpr double kAuPerDayInC = kAstronomicalUnitM / kSecondsPerDay / kSpeedOfLightM_S;
+// Light time for 1 au, in days (≈ 499 s). The same number converts a velocity in au/day to units
+// of c: v/c = v[au/d] · (au/c)/day.
 constexpr double kLightTimePerAuDays = kAstronomicalUnitM / kSpeedOfLightM_S / kSecondsPerDay;
 
 double deg(double d) { return d * kDegToRad; }
@@ -171,8 +172,8 @@ SunPrecise sun_precise_gcrs(const JulianDate& jd_tdb, SunCorrection correction) 
       p = (sun_bary - tau_days * sun_bary_v) - earth_bary;
     }
     double pnat[3] = {p.x() / p.norm(), p.y() / p.norm(), p.z() / p.norm()};
-    double v[3] = {earth_bary_v.x() * kAuPerDayInC, earth_bary_v.y() * kAuPerDayInC,
-                   earth_bary_v.z() * kAuPerDayInC};
+    double v[3] = {earth_bary_v.x() * kLightTimePerAuDays, earth_bary_v.y() * kLightTimePerAuDays,
+                   earth_bary_v.z() * kLightTimePerAuDays};  // units of c
     const double bm1 = std::sqrt(1.0 - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     double ppr[3];
     eraAb(pnat, v, p.norm(), bm1, ppr);

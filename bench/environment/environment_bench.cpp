@@ -1,5 +1,6 @@
-// ns per call of the environment models on the vehicles' hot paths. Inputs change every iteration
-// so nothing is folded away.
+// ns per call of the environment models: those a vehicle calls every tick (the scenario's Sun
+// model, the eclipse test of its Sun sensor, gravity inside the RK4 step) and the rest of the
+// toolbox (time scales, Moon, IGRF, frames). Inputs change every iteration so nothing is folded away.
 #include <benchmark/benchmark.h>
 
 #include "environment/earth.hpp"
@@ -145,6 +146,16 @@ void BM_Rk4StepJ2(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Rk4StepJ2);
+
+void BM_EclipseCylindricalSeed001(benchmark::State& state) {  // the scenarios' default eclipse test
+  const Eigen::Vector3d sun(1.496e11, 0.0, 0.0);
+  Eigen::Vector3d r(-6778e3, 6.3e6, 0.0);
+  for (auto _ : state) {
+    r.y() = r.y() > 6.5e6 ? 6.3e6 : r.y() + 100.0;
+    benchmark::DoNotOptimize(env::occulted_seed001(r, sun));
+  }
+}
+BENCHMARK(BM_EclipseCylindricalSeed001);
 
 void BM_EclipseConical(benchmark::State& state) {
   const Eigen::Vector3d sun(1.496e11, 0.0, 0.0);

@@ -14,14 +14,10 @@
 namespace formsim::environment {
 namespace {
 
+// ERFA stores r-matrices row by row (m[row][column]): read them as a row-major map, independently
+// of the library's own conversion (earth.cpp), so a transposition there would show here.
 Eigen::Matrix3d from_erfa(const double m[3][3]) {
-  Eigen::Matrix3d out;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      out(i, j) = m[i][j];
-    }
-  }
-  return out;
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&m[0][0]);
 }
 
 TEST(SeedEarth, TorontoSiteVector) {
