@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "coordinator/relative_attitude.hpp"
 #include "environment/constants.hpp"
@@ -17,7 +18,7 @@ using vehicle::Quaternion;
 using vehicle::Vec3;
 using vehicle::WheelVector;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kRadToDeg = 180.0 / environment::kPi;
+using environment::kRadToDeg;
 
 std::array<double, 4> arr(const Quaternion& q) { return {q[0], q[1], q[2], q[3]}; }
 std::array<double, 3> arr(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -384,8 +385,9 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
 
 VehicleNode::VehicleNode(const Scenario& scenario, VehicleId id, const std::string& telemetry_csv)
     : impl_(std::make_unique<Impl>(scenario, scenario.vehicle(id))) {
-  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, telemetry_columns(impl_->spec));
-  impl_->row.reserve(telemetry_columns(impl_->spec).size());
+  std::vector<std::string> columns = telemetry_columns(impl_->spec);
+  impl_->row.reserve(columns.size());
+  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, std::move(columns));
 }
 VehicleNode::~VehicleNode() = default;
 VehicleNode::VehicleNode(VehicleNode&&) noexcept = default;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "coordinator/group_coordinator.hpp"
+#include "environment/constants.hpp"
 #include "environment/time.hpp"
 #include "vehicle/mekf.hpp"
 #include "vehicle/mlqr.hpp"
@@ -100,7 +101,7 @@ struct VehicleSpec {
 
 struct CoordinatorSpec {
   coordinator::CoordinatorConfig config;
-  double alignment_threshold_rad = 0.017453292519943295;  // 1° (§VII), for alignment_time_s
+  double alignment_threshold_rad = environment::kDegToRad;  // 1° (§VII), for alignment_time_s
 };
 
 struct Scenario {
@@ -113,7 +114,7 @@ struct Scenario {
   int substeps = 4;     // RK4 substeps per tick
   std::uint64_t seed = 1;
   double steady_state_start_s = 0.0;
-  double settle_threshold_rad = 0.1 * 0.017453292519943295;
+  double settle_threshold_rad = 0.1 * environment::kDegToRad;
   SunModel sun_model = SunModel::kFixed;
   environment::CalendarDateTime sun_equinox_utc;  // kCircular: ν = 0 here (default: the epoch)
   EclipseModel eclipse_model = EclipseModel::kCylindrical;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "environment/constants.hpp"
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
 #include "sim/telemetry.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 using vehicle::Quaternion;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using environment::kRadToDeg;
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -107,14 +108,10 @@ void check_rows(const CsvTable& a, const CsvTable& b) {
                              std::to_string(a.rows.size()));
 }
 
-}  // namespace
-
-void write_formation_telemetry(const std::string& out_dir, const Scenario& sc) {
-  if (!sc.coordinator) return;
+// The formation table (formation.csv) from the vehicle tables v (ascending id, the order of
+// sc.vehicles) and the coordinator table c; `source` names it in errors.
+CsvTable formation_table(const Scenario& sc, const std::vector<CsvTable>& v, const CsvTable& c, const std::string& source) {
   const std::vector<VehicleId> ids = sc.vehicle_ids();
-  std::vector<CsvTable> v;
-  for (VehicleId id : ids) v.push_back(read_csv(vehicle_telemetry_path(out_dir, id)));
-  const CsvTable c = read_csv(coordinator_telemetry_path(out_dir));
   for (const CsvTable& t : v) check_rows(c, t);
   const std::vector<PairName> pairs = formation_pairs(ids);
   const auto index_of = [&](VehicleId id) {
@@ -126,7 +123,10 @@ void write_formation_telemetry(const std::string& out_dir, const Scenario& sc) {
   for (const PairName& p : pairs) cols.push_back("relerr_" + p.name + "_deg");
   cols.emplace_back("max_pairwise_angle_deg");
   for (VehicleId id : ids) cols.push_back("target_error_" + std::to_string(id) + "_deg");
-  CsvWriter out(formation_telemetry_path(out_dir), cols);
+  CsvTable out;
+  out.columns = cols;
+  out.source = source;
+  out.rows.reserve(c.rows.size());
   std::vector<double> row;
   std::vector<Quaternion> q(ids.size());
   for (std::size_t r = 0; r < c.rows.size(); ++r) {
@@ -170,25 +170,30 @@ void write_formation_telemetry(const std::string& out_dir, const Scenario& sc) {
       }
       row.push_back(vehicle::angle_between(q[i], target) * kRadToDeg);
     }
-    out.row(row);
+    out.rows.push_back(row);
   }
+  return out;
+}
+
+void write_table(const CsvTable& t) {
+  CsvWriter out(t.source, t.columns);
+  for (const std::vector<double>& r : t.rows) out.row(r);
   out.close();
+}
+
+}  // namespace
+
+void write_formation_telemetry(const std::string& out_dir, const Scenario& sc) {
+  if (!sc.coordinator) return;
+  std::vector<CsvTable> v;
+  for (VehicleId id : sc.vehicle_ids()) v.push_back(read_csv(vehicle_telemetry_path(out_dir, id)));
+  write_table(formation_table(sc, v, read_csv(coordinator_telemetry_path(out_dir)), formation_telemetry_path(out_dir)));
 }
 
 std::string telemetry_sha256(const std::string& out_dir, const Scenario& sc) {
   Sha256 h;
-  std::vector<std::string> files;
-  for (VehicleId id : sc.vehicle_ids()) files.push_back(vehicle_telemetry_path(out_dir, id));
-  if (sc.coordinator) files.push_back(coordinator_telemetry_path(out_dir));
-  std::vector<char> buf(1 << 16);
-  for (const std::string& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    if (!in) throw std::runtime_error(f + ": cannot open for hashing");
-    while (in) {
-      in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-      h.update(buf.data(), static_cast<std::size_t>(in.gcount()));
-    }
-  }
+  for (VehicleId id : sc.vehicle_ids()) h.update_file(vehicle_telemetry_path(out_dir, id));
+  if (sc.coordinator) h.update_file(coordinator_telemetry_path(out_dir));
   return h.hex_digest();
 }
 
@@ -202,15 +207,18 @@ nlohmann::json summarize(const std::string& out_dir, const Scenario& sc, const R
   s["settle_threshold_deg"] = sc.settle_threshold_rad * kRadToDeg;
   std::int64_t steps = 0;
   nlohmann::json vehicles = nlohmann::json::object();
+  std::vector<CsvTable> tables;  // each file is read once: the formation table needs them too
   for (const VehicleSpec& v : sc.vehicles) {
-    const CsvTable t = read_csv(vehicle_telemetry_path(out_dir, v.id));
-    steps = std::max(steps, static_cast<std::int64_t>(t.rows.size()));
-    vehicles[std::to_string(v.id)] = vehicle_summary(t, sc, v);
+    tables.push_back(read_csv(vehicle_telemetry_path(out_dir, v.id)));
+    steps = std::max(steps, static_cast<std::int64_t>(tables.back().rows.size()));
+    vehicles[std::to_string(v.id)] = vehicle_summary(tables.back(), sc, v);
   }
   s["vehicles"] = vehicles;
   if (sc.coordinator) {
-    write_formation_telemetry(out_dir, sc);
-    const CsvTable f = read_csv(formation_telemetry_path(out_dir));
+    const CsvTable c = read_csv(coordinator_telemetry_path(out_dir));
+    // Written, and summarised from the same values (a file reads back to the same doubles).
+    const CsvTable f = formation_table(sc, tables, c, formation_telemetry_path(out_dir));
+    write_table(f);
     const std::vector<double> time = f.column("t_s");
     const std::size_t w = window_begin(time, sc.steady_state_start_s);
     nlohmann::json form;
@@ -236,7 +244,6 @@ nlohmann::json summarize(const std::string& out_dir, const Scenario& sc, const R
     nlohmann::json te = nlohmann::json::object();
     for (VehicleId id : sc.vehicle_ids()) te[std::to_string(id)] = number_or_null(last(f.column("target_error_" + std::to_string(id) + "_deg")));
     form["target_error_final_deg"] = te;
-    const CsvTable c = read_csv(coordinator_telemetry_path(out_dir));
     form["final_phase"] = c.rows.empty() ? -1 : static_cast<int>(c.rows.back()[c.index("phase")]);
     form["strategy"] = coordinator::to_string(sc.coordinator->config.strategy);
     s["formation"] = form;

@@ -18,8 +18,9 @@
 // Formations (telemetry/formation.csv, derived by write_formation_telemetry from the vehicle files
 // (true attitudes) and coordinator.csv (determined relative attitudes and commands)):
 //   relative_attitude_rms_deg {pair}  RMS of the relative-attitude determination error over the window
-//   max_pairwise_angle_final_deg, alignment_time_s (max pairwise true angle stays < alignment
-//   threshold), target_error_final_deg {id} (true attitude to the commanded target at the last tick)
+//   max_pairwise_angle_initial_deg / _final_deg, alignment_time_s (max pairwise true angle stays <
+//   alignment threshold), target_error_final_deg {id} (true attitude to the commanded target at the
+//   last tick), final_phase (coordinator phase code of the last tick), strategy
 // Run: steps, duration_s, wall_s, realtime_factor, ticks_per_s, processes, dds, seed, and
 // telemetry_sha256 = SHA-256 of the byte concatenation of vehicle-<id>.csv in ascending id, then
 // coordinator.csv (when present). formation.csv and summary.json are derived, so they are not hashed.

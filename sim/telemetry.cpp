@@ -48,15 +48,19 @@ std::string Sha256::hex_digest() {
   return s.str();
 }
 
-std::string sha256_hex_of_file(const std::string& path) {
+void Sha256::update_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for hashing");
-  Sha256 h;
-  char buf[1 << 16];
+  std::vector<char> buf(1 << 16);
   while (in) {
-    in.read(buf, sizeof buf);
-    h.update(buf, static_cast<std::size_t>(in.gcount()));
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    update(buf.data(), static_cast<std::size_t>(in.gcount()));
   }
+}
+
+std::string sha256_hex_of_file(const std::string& path) {
+  Sha256 h;
+  h.update_file(path);
   return h.hex_digest();
 }
 

@@ -21,6 +21,8 @@ class Sha256 {
   Sha256& operator=(const Sha256&) = delete;
   void update(const void* data, std::size_t size);
   void update(const std::string& s) { update(s.data(), s.size()); }
+  // Feeds the bytes of a file; throws std::runtime_error naming it when it cannot be opened.
+  void update_file(const std::string& path);
   std::string hex_digest();  // finishes the hash
 
  private:

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <fstream>
@@ -302,6 +303,51 @@ TEST(Node, TelemetryRowPerTickAndSummaryFromTheFiles) {
   const CsvTable d = read_csv(vehicle_telemetry_path(dir, 2));
   EXPECT_EQ(d.rows[0][d.index("estimate_valid")], 0.0);
   EXPECT_EQ(d.rows[1][d.index("estimate_valid")], 1.0);
+}
+
+TEST(Node, FormationSummaryIsThatOfTheWrittenFormationFile) {
+  // summarize() derives formation.csv and summarises it without reading it back: its figures must
+  // be those of the file as written (numbers read back to the same doubles), to the bit.
+  Scenario sc = parse_scenario(kFormation, "formation.toml");
+  sc.steady_state_start_s = 5.0;
+  const std::string dir = fresh_dir("formation-summary");
+  run_inprocess(sc, dir);
+  const nlohmann::json s = summarize(dir, sc, RunInfo{});
+  const CsvTable f = read_csv(formation_telemetry_path(dir));
+  ASSERT_EQ(f.rows.size(), 200u);
+  const std::vector<double> t = f.column("t_s");
+  for (const PairName& p : formation_pairs(sc.vehicle_ids())) {
+    const std::vector<double> e = f.column("relerr_" + p.name + "_deg");
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (t[i] >= 5.0 - 1e-9 && std::isfinite(e[i])) {
+        sum += e[i] * e[i];
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 0u) << p.name;
+    EXPECT_EQ(s["formation"]["relative_attitude_rms_deg"][p.name].get<double>(), std::sqrt(sum / static_cast<double>(n)))
+        << p.name;
+  }
+  EXPECT_EQ(s["formation"]["max_pairwise_angle_initial_deg"].get<double>(), f.column("max_pairwise_angle_deg").front());
+  EXPECT_EQ(s["formation"]["max_pairwise_angle_final_deg"].get<double>(), f.column("max_pairwise_angle_deg").back());
+  for (VehicleId id : sc.vehicle_ids()) {
+    const double last = f.column("target_error_" + std::to_string(id) + "_deg").back();
+    const nlohmann::json& v = s["formation"]["target_error_final_deg"][std::to_string(id)];
+    if (std::isfinite(last)) {
+      EXPECT_EQ(v.get<double>(), last) << id;
+    } else {
+      EXPECT_TRUE(v.is_null()) << id;
+    }
+  }
+  const CsvTable c = read_csv(coordinator_telemetry_path(dir));
+  EXPECT_EQ(s["formation"]["final_phase"].get<int>(), static_cast<int>(c.rows.back()[c.index("phase")]));
+  // And write_formation_telemetry on its own writes the same bytes.
+  const std::string written = file_bytes(formation_telemetry_path(dir));
+  fs::remove(formation_telemetry_path(dir));
+  write_formation_telemetry(dir, sc);
+  EXPECT_EQ(file_bytes(formation_telemetry_path(dir)), written);
 }
 
 }  // namespace
