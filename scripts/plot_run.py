@@ -7,7 +7,7 @@ Reads OUT_DIR/telemetry/vehicle-<id>.csv (and OUT_DIR/telemetry/formation.csv wh
 writes PNG files to OUT_DIR/plots/: estimation error, pointing error, rate-estimation error (with
 the raw gyro error dashed), per vehicle the wheel speeds and torques, thruster torques and gyro
 drift (estimate and truth), and for formations the pairwise angles, relative-attitude errors and
-target errors. Column names: scenarios/README.md ("Telemetry").
+target errors. Column names: scenarios/README.md ("Output").
 """
 import csv
 import glob
