@@ -37,7 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/coordinator/convert.hpp"
-#include "formsim/version.hpp"
+#include "apps/process/process_cli.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/participant.hpp"
 #include "messaging/presence.hpp"
@@ -45,7 +45,6 @@
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
 #include "sim/telemetry.hpp"
-#include "sim/toml_reader.hpp"
 
 namespace {
 
@@ -55,39 +54,20 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-struct Config {
-  std::string scenario;
-  std::string dds = "cyclonedds";
-  int domain = 0;
-  std::string dds_config;
-  std::string out;
-  long long seed = -1;
+using formsim::process::Failure;
+using formsim::process::kExitBadInput;
+using formsim::process::kExitFailed;
+using formsim::process::to_ns;
+
+struct Config : formsim::process::ProcessOptions {
   double startup_timeout_s = 30.0;
   double loss_timeout_s = 0.5;
-  double heartbeat_period_s = 0.1;
   double tick_timeout_s = 30.0;
   bool realtime = false;
   double speed = 1.0;
   bool progress = false;
   bool quiet = false;
 };
-
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
-
-struct Failure {
-  int code;
-  std::string message;
-};
-
-std::chrono::nanoseconds ns(double s) { return std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(s)); }
-
-nlohmann::json reader_stats(const m::ReaderStats& s) {
-  nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t r = 1; r < m::kRejectReasonCount; ++r)
-    rejected[std::string(m::to_string(static_cast<m::RejectReason>(r)))] = s.rejected[r];
-  return {{"accepted", s.accepted}, {"rejected", rejected}, {"rejected_total", s.rejected_total()}};
-}
 
 std::string hex(std::uint64_t x) {
   char b[17];
@@ -136,7 +116,7 @@ class CoordinatorProcess {
     presence_.set_scenario_digest(digest_);
     waitset_.attach(states_);
     waitset_.attach(presence_.reader());
-    heartbeat_.emplace(presence_, ns(c.heartbeat_period_s));
+    heartbeat_.emplace(presence_, to_ns(c.heartbeat_period_s));
     std::string name = sc.name.substr(0, 23);
     run_id_ = m::Id(name + "-" + hex(presence_.instance_nonce()).substr(0, 8));
   }
@@ -172,9 +152,6 @@ class CoordinatorProcess {
   void note(const std::string& what) const {
     if (!c_.quiet) std::cerr << "formsim-coordinator: " << what << "\n";
   }
-  void check_signal() const {
-    if (const int sig = m::stop_signal()) throw Failure{128 + sig, "stopped by signal " + std::to_string(sig)};
-  }
   Member* member(const m::Id& pid) {
     for (Member& mb : members_)
       if (mb.pid == pid) return &mb;
@@ -193,13 +170,13 @@ class CoordinatorProcess {
 
   // ---- start-up ----
   void start() {
-    const auto deadline = Clock::now() + ns(c_.startup_timeout_s);
+    const auto deadline = Clock::now() + to_ns(c_.startup_timeout_s);
     const int n = static_cast<int>(members_.size());
     note("on DDS domain " + std::to_string(c_.domain) + " (" + c_.dds + "), waiting for " + std::to_string(n) +
          " vehicles of " + sc_.name);
     bool ready = false;
     for (;;) {
-      check_signal();
+      formsim::process::throw_if_stopped();
       presence_.poll();
       check_digests();
       if (!ready && states_.matched_writers() >= n && targets_.matched_readers() >= n && control_.matched_readers() >= n) {
@@ -366,7 +343,7 @@ class CoordinatorProcess {
   // Real-time mode: the targets of tick k leave no earlier than start + (k+1)·Ts/speed.
   void pace(std::int64_t k) {
     if (!c_.realtime) return;
-    const auto due = loop_start_ + ns(static_cast<double>(k + 1) * sc_.step_s / c_.speed);
+    const auto due = loop_start_ + to_ns(static_cast<double>(k + 1) * sc_.step_s / c_.speed);
     std::this_thread::sleep_until(due);
     lateness_s_.push_back(Seconds(Clock::now() - due).count());
   }
@@ -385,7 +362,7 @@ class CoordinatorProcess {
       return true;
     };
     while (!complete()) {
-      check_signal();
+      formsim::process::throw_if_stopped();
       const auto now = Clock::now();
       if (now - last_presence_poll_ >= std::chrono::milliseconds(10)) {
         last_presence_poll_ = now;
@@ -553,8 +530,8 @@ class CoordinatorProcess {
                         {"declared_wall_s", l.declared_wall_s}});
     j["losses"] = losses;
     j["decisions"] = decisions_;
-    j["readers"] = {{"vehicle_state", reader_stats(states_.stats())},
-                    {"participant_status", reader_stats(presence_.reader().stats())}};
+    j["readers"] = {{"vehicle_state", formsim::process::reader_stats_json(states_.stats())},
+                    {"participant_status", formsim::process::reader_stats_json(presence_.reader().stats())}};
     j["dropped"] = {{"from_lost_vehicle", from_lost_}, {"duplicate_tick", duplicate_ticks_}, {"unusable", unusable_}};
     if (c_.realtime) {
       std::vector<double> l = lateness_s_;
@@ -571,12 +548,7 @@ class CoordinatorProcess {
                      c_.speed, 1e3 * mean, 1e3 * l[static_cast<std::size_t>(0.99 * static_cast<double>(l.size() - 1))], 1e3 * l.back());
     }
     j["error"] = error;
-    const fs::path dir = fs::path(c_.out) / "stats";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    std::ofstream f(dir / "coordinator.json");
-    f << j.dump(2) << "\n";
-    if (!f) std::cerr << "formsim-coordinator: warning: cannot write " << (dir / "coordinator.json").string() << "\n";
+    formsim::process::write_stats_file(c_.out, "coordinator", j, "formsim-coordinator");
   }
 
   const Config& c_;
@@ -618,22 +590,11 @@ class CoordinatorProcess {
 
 int main(int argc, char** argv) {
   Config c;
+  const std::string program = "formsim-coordinator";
   CLI::App app{"formsim-coordinator: the group coordinator of a formation (relative attitude from the LOS beacons, "
                "strategy, targets, decisions of the scenario's [coordinator]) and the time master of the lockstep, as its "
                "own process over DDS. Usually started by `formsim run SCENARIO`."};
-  app.set_version_flag("--version", std::string("formsim-coordinator ") + formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
-  app.add_option("--scenario", c.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
-      ->required()->check(CLI::ExistingFile);
-  app.add_option("--dds", c.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
-  app.add_option("--domain", c.domain, "DDS domain id; every process of one run uses the same")->check(CLI::Range(0, 232))
-      ->capture_default_str();
-  app.add_option("--dds-config", c.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
-                                               "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
-      ->check(CLI::ExistingDirectory);
-  app.add_option("--out", c.out, "Output folder: telemetry/coordinator.csv, stats/coordinator.json (default out/<scenario name>)");
-  app.add_option("--seed", c.seed, "Override the scenario's seed (all processes of a run must agree)")
-      ->check(CLI::Range(0LL, 9223372036854775807LL));
+  formsim::process::add_process_options(app, c, program, "telemetry/coordinator.csv, stats/coordinator.json");
   app.add_option("--startup-timeout", c.startup_timeout_s,
                  "Seconds to wait for every vehicle to be ready; then exit 1 naming the missing ones")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -641,8 +602,6 @@ int main(int argc, char** argv) {
                  "Declare a vehicle lost when it has been silent this long while the coordinator waits for it [s] "
                  "(docs/LOCKSTEP.md)")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--heartbeat-period", c.heartbeat_period_s, "Seconds between heartbeats on the status topic")
-      ->check(CLI::Range(0.001, 10.0))->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when live vehicles send no state of a tick for this long [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--realtime", c.realtime, "Pace the ticks to the wall clock (the telemetry is the same) and report tick jitter");
@@ -652,39 +611,15 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", c.quiet, "Print errors and decisions only");
   app.footer("Example: see formsim-vehicle --help; `formsim run SCENARIO` starts all of them for you.\n"
              "Exit status: 0 done (also after losing vehicles), 1 run failed, 2 bad input.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "formsim-coordinator: " << e.what() << " (see formsim-coordinator --help)\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = formsim::process::parse_command_line(app, argc, argv, program)) return *code;
   m::install_stop_signals();
-  sim::Scenario sc;
+  const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
+  if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
   try {
-    sc = sim::load_scenario(c.scenario);
-  } catch (const std::exception& e) {
-    std::cerr << "formsim-coordinator: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  if (c.seed >= 0) sc.seed = static_cast<std::uint64_t>(c.seed);
-  if (c.out.empty()) c.out = (fs::path("out") / sc.name).string();
-  if (sc.vehicles.size() > m::kMaxFormationVehicles) {
-    std::cerr << "formsim-coordinator: " << c.scenario << " has " << sc.vehicles.size()
-              << " vehicles; a distributed run takes at most " << m::kMaxFormationVehicles << "\n";
-    return kExitBadInput;
-  }
-  std::error_code ec;
-  fs::create_directories(sim::telemetry_dir(c.out), ec);
-  if (ec) {
-    std::cerr << "formsim-coordinator: " << sim::telemetry_dir(c.out) << ": cannot create (" << ec.message() << ")\n";
-    return kExitBadInput;
-  }
-  try {
-    CoordinatorProcess p(c, sc);
+    CoordinatorProcess p(c, *sc);
     return p.run();
   } catch (const std::exception& e) {
-    std::cerr << "formsim-coordinator: error: " << e.what() << "\n";
+    std::cerr << program << ": error: " << e.what() << "\n";
     return kExitFailed;
   }
 }

@@ -35,8 +35,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/process/process_cli.hpp"
 #include "apps/vehicle/convert.hpp"
-#include "formsim/version.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/participant.hpp"
 #include "messaging/presence.hpp"
@@ -44,7 +44,6 @@
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
 #include "sim/telemetry.hpp"
-#include "sim/toml_reader.hpp"
 
 namespace {
 
@@ -54,40 +53,22 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-struct Config {
+using formsim::process::Failure;
+using formsim::process::kExitBadInput;
+using formsim::process::kExitFailed;
+using formsim::process::to_ns;
+
+struct Config : formsim::process::ProcessOptions {
   long long id = -1;
-  std::string scenario;
-  std::string dds = "cyclonedds";
-  int domain = 0;
-  std::string dds_config;
-  std::string out;
-  long long seed = -1;
   double startup_timeout_s = 30.0;
   double coordinator_timeout_s = 2.0;
-  double heartbeat_period_s = 0.1;
   double tick_timeout_s = 60.0;
   bool quiet = false;
 };
 
-// Exit codes (see the header).
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
+// Exit codes beyond formsim::process's 1 (failed) and 2 (bad input); see the header.
 constexpr int kExitDuplicate = 3;
 constexpr int kExitDropped = 4;
-
-struct Failure {
-  int code;
-  std::string message;
-};
-
-std::chrono::nanoseconds ns(double s) { return std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(s)); }
-
-nlohmann::json reader_stats(const m::ReaderStats& s) {
-  nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t r = 1; r < m::kRejectReasonCount; ++r)
-    rejected[std::string(m::to_string(static_cast<m::RejectReason>(r)))] = s.rejected[r];
-  return {{"accepted", s.accepted}, {"rejected", rejected}, {"rejected_total", s.rejected_total()}};
-}
 
 class VehicleProcess {
  public:
@@ -108,7 +89,7 @@ class VehicleProcess {
     waitset_.attach(targets_);
     waitset_.attach(control_);
     waitset_.attach(presence_.reader());
-    heartbeat_.emplace(presence_, ns(c.heartbeat_period_s));
+    heartbeat_.emplace(presence_, to_ns(c.heartbeat_period_s));
   }
 
   int run() {
@@ -147,10 +128,6 @@ class VehicleProcess {
     if (!c_.quiet) std::cerr << "formsim-vehicle " << me_ << ": " << what << "\n";
   }
 
-  void check_signal() const {
-    if (const int sig = m::stop_signal()) throw Failure{128 + sig, "stopped by signal " + std::to_string(sig)};
-  }
-
   // The coordinator's liveness: its status heartbeats and its GroupTargets samples.
   void poll_presence() {
     presence_.poll();
@@ -165,12 +142,12 @@ class VehicleProcess {
 
   // ---- start-up: match, READY, wait for RunControl{start} naming this process ----
   void start() {
-    const auto deadline = Clock::now() + ns(c_.startup_timeout_s);
+    const auto deadline = Clock::now() + to_ns(c_.startup_timeout_s);
     note("on DDS domain " + std::to_string(c_.domain) + " (" + c_.dds + "), waiting for the coordinator");
     bool ready = false;
     std::vector<m::RunControl> got;
     for (;;) {
-      check_signal();
+      formsim::process::throw_if_stopped();
       if (!ready && states_.matched_readers() >= 1 && targets_.matched_writers() >= 1 && control_.matched_writers() >= 1) {
         ready = true;
         heartbeat_->set_state(m::ParticipantState::kReady);
@@ -322,7 +299,7 @@ class VehicleProcess {
       return have();
     };
     while (!poll()) {
-      check_signal();
+      formsim::process::throw_if_stopped();
       const auto now = Clock::now();
       if (now - last_housekeeping_ >= std::chrono::milliseconds(10)) {  // not on every wake-up: cheap hot path
         last_housekeeping_ = now;
@@ -384,17 +361,12 @@ class VehicleProcess {
     j["wait_for_targets_mean_s"] = ticks_ > 0 ? wait_total_s_ / static_cast<double>(ticks_) : 0.0;
     j["wait_for_targets_max_s"] = wait_max_s_;
     j["heartbeat_max_gap_s"] = heartbeat_->max_gap_s();
-    j["readers"] = {{"group_targets", reader_stats(targets_.stats())},
-                    {"run_control", reader_stats(control_.stats())},
-                    {"participant_status", reader_stats(presence_.reader().stats())}};
+    j["readers"] = {{"group_targets", formsim::process::reader_stats_json(targets_.stats())},
+                    {"run_control", formsim::process::reader_stats_json(control_.stats())},
+                    {"participant_status", formsim::process::reader_stats_json(presence_.reader().stats())}};
     j["dropped"] = {{"duplicate_tick", duplicate_ticks_}};
     j["error"] = error;
-    const fs::path dir = fs::path(c_.out) / "stats";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    std::ofstream f(dir / (my_id_.str() + ".json"));
-    f << j.dump(2) << "\n";
-    if (!f) std::cerr << "formsim-vehicle " << me_ << ": warning: cannot write " << (dir / (my_id_.str() + ".json")).string() << "\n";
+    formsim::process::write_stats_file(c_.out, my_id_.str(), j, "formsim-vehicle " + std::to_string(me_));
   }
 
   const Config& c_;
@@ -433,31 +405,18 @@ class VehicleProcess {
 
 int main(int argc, char** argv) {
   Config c;
+  const std::string program = "formsim-vehicle";
   CLI::App app{"formsim-vehicle: one spacecraft of a formation (dynamics, sensors, estimator, controller of its "
                "[[vehicle]] table) as its own process, in lockstep with formsim-coordinator over DDS. Usually started "
                "by `formsim run SCENARIO`; start one per vehicle by hand to spread a formation over machines or vendors."};
-  app.set_version_flag("--version", std::string("formsim-vehicle ") + formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
+  formsim::process::add_process_options(app, c, program, "telemetry/vehicle-<id>.csv, stats/vehicle-<id>.json");
   app.add_option("--id", c.id, "Vehicle id: the `id` of one [[vehicle]] table of the scenario")->required()
       ->check(CLI::Range(0LL, 4294967295LL));
-  app.add_option("--scenario", c.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
-      ->required()->check(CLI::ExistingFile);
-  app.add_option("--dds", c.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
-  app.add_option("--domain", c.domain, "DDS domain id; every process of one run uses the same")->check(CLI::Range(0, 232))
-      ->capture_default_str();
-  app.add_option("--dds-config", c.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
-                                               "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
-      ->check(CLI::ExistingDirectory);
-  app.add_option("--out", c.out, "Output folder: telemetry/vehicle-<id>.csv, stats/vehicle-<id>.json (default out/<scenario name>)");
-  app.add_option("--seed", c.seed, "Override the scenario's seed (all processes of a run must agree)")
-      ->check(CLI::Range(0LL, 9223372036854775807LL));
   app.add_option("--startup-timeout", c.startup_timeout_s, "Seconds to wait for the coordinator to start the run")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--coordinator-timeout", c.coordinator_timeout_s,
                  "Give up when the coordinator has been silent this long during the run [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--heartbeat-period", c.heartbeat_period_s, "Seconds between heartbeats on the status topic")
-      ->check(CLI::Range(0.001, 10.0))->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when one tick's targets take longer than this [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("-q,--quiet", c.quiet, "Print errors only");
@@ -467,46 +426,22 @@ int main(int argc, char** argv) {
              "  formsim-vehicle --id 2 --scenario scenarios/formation-converse.toml --domain 7 --out out/conv --dds fastdds\n"
              "  formsim-vehicle --id 3 --scenario scenarios/formation-converse.toml --domain 7 --out out/conv\n"
              "Exit status: 0 done, 1 run failed, 2 bad input, 3 duplicate vehicle id, 4 dropped from the formation.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "formsim-vehicle: " << e.what() << " (see formsim-vehicle --help)\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = formsim::process::parse_command_line(app, argc, argv, program)) return *code;
   m::install_stop_signals();
-  sim::Scenario sc;
-  try {
-    sc = sim::load_scenario(c.scenario);
-  } catch (const std::exception& e) {
-    std::cerr << "formsim-vehicle: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  if (c.seed >= 0) sc.seed = static_cast<std::uint64_t>(c.seed);
-  if (c.out.empty()) c.out = (fs::path("out") / sc.name).string();
-  const auto ids = sc.vehicle_ids();
+  const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
+  if (!sc) return kExitBadInput;
+  const auto ids = sc->vehicle_ids();
   if (std::find(ids.begin(), ids.end(), static_cast<sim::VehicleId>(c.id)) == ids.end()) {
-    std::string list;
-    for (auto v : ids) list += (list.empty() ? "" : ", ") + std::to_string(v);
-    std::cerr << "formsim-vehicle: " << c.scenario << " has no vehicle " << c.id << " (its vehicles: " << list << ")\n";
+    std::cerr << program << ": " << c.scenario << " has no vehicle " << c.id << " (its vehicles: "
+              << formsim::process::vehicle_list(*sc) << ")\n";
     return kExitBadInput;
   }
-  if (ids.size() > m::kMaxFormationVehicles) {
-    std::cerr << "formsim-vehicle: " << c.scenario << " has " << ids.size() << " vehicles; a distributed run takes at most "
-              << m::kMaxFormationVehicles << "\n";
-    return kExitBadInput;
-  }
-  std::error_code ec;
-  fs::create_directories(sim::telemetry_dir(c.out), ec);
-  if (ec) {
-    std::cerr << "formsim-vehicle: " << sim::telemetry_dir(c.out) << ": cannot create (" << ec.message() << ")\n";
-    return kExitBadInput;
-  }
+  if (!formsim::process::create_output_dirs(c, program)) return kExitBadInput;
   try {
-    VehicleProcess p(c, sc);
+    VehicleProcess p(c, *sc);
     return p.run();
   } catch (const std::exception& e) {
-    std::cerr << "formsim-vehicle " << c.id << ": error: " << e.what() << "\n";
+    std::cerr << program << " " << c.id << ": error: " << e.what() << "\n";
     return kExitFailed;
   }
 }

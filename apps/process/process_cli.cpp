@@ -1,0 +1,107 @@
+#include "apps/process/process_cli.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "formsim/version.hpp"
+#include "messaging/lockstep.hpp"
+#include "messaging/types.hpp"
+#include "sim/runner.hpp"
+#include "sim/toml_reader.hpp"
+
+namespace formsim::process {
+
+namespace fs = std::filesystem;
+
+void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help) {
+  app.set_version_flag("--version", program + " " + formsim::kVersion);
+  app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
+  app.add_option("--scenario", o.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--dds", o.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
+                                               "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--out", o.out, "Output folder: " + outputs_help + " (default out/<scenario name>)");
+  app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
+      ->check(CLI::Range(0LL, 9223372036854775807LL));
+  app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
+      ->check(CLI::Range(0.001, 10.0))->capture_default_str();
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << program << ": " << e.what() << " (see " << program << " --help)\n";
+    return kExitBadInput;
+  }
+  return std::nullopt;
+}
+
+std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::string& program) {
+  sim::Scenario sc;
+  try {
+    sc = sim::load_scenario(o.scenario);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
+  if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
+  if (sc.vehicles.size() > messaging::kMaxFormationVehicles) {
+    std::cerr << program << ": " << o.scenario << " has " << sc.vehicles.size()
+              << " vehicles; a distributed run takes at most " << messaging::kMaxFormationVehicles << "\n";
+    return std::nullopt;
+  }
+  return sc;
+}
+
+bool create_output_dirs(const ProcessOptions& o, const std::string& program) {
+  std::error_code ec;
+  fs::create_directories(sim::telemetry_dir(o.out), ec);
+  if (ec) {
+    std::cerr << program << ": " << sim::telemetry_dir(o.out) << ": cannot create (" << ec.message() << ")\n";
+    return false;
+  }
+  return true;
+}
+
+std::string vehicle_list(const sim::Scenario& sc) {
+  std::string list;
+  for (sim::VehicleId v : sc.vehicle_ids()) list += (list.empty() ? "" : ", ") + std::to_string(v);
+  return list;
+}
+
+std::chrono::nanoseconds to_ns(double seconds) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds));
+}
+
+void throw_if_stopped() {
+  if (const int sig = messaging::stop_signal()) throw Failure{128 + sig, "stopped by signal " + std::to_string(sig)};
+}
+
+void write_stats_file(const std::string& out_dir, const std::string& name, const nlohmann::json& stats,
+                      const std::string& program) {
+  const fs::path dir = fs::path(out_dir) / "stats";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const fs::path file = dir / (name + ".json");
+  std::ofstream f(file);
+  f << stats.dump(2) << "\n";
+  if (!f) std::cerr << program << ": warning: cannot write " << file.string() << "\n";
+}
+
+nlohmann::json reader_stats_json(const messaging::ReaderStats& s) {
+  nlohmann::json rejected = nlohmann::json::object();
+  for (std::size_t r = 1; r < messaging::kRejectReasonCount; ++r) {
+    rejected[std::string(messaging::to_string(static_cast<messaging::RejectReason>(r)))] = s.rejected[r];
+  }
+  return {{"accepted", s.accepted}, {"rejected", rejected}, {"rejected_total", s.rejected_total()}};
+}
+
+}  // namespace formsim::process

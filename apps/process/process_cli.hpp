@@ -1,0 +1,71 @@
+// What formsim-vehicle and formsim-coordinator share around their lockstep loops: the options every
+// formation process takes, exit codes, option parsing and scenario loading with the error messages
+// of a command line, and the statistics of a reader. The loops themselves stay in each main.cpp.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "messaging/participant.hpp"
+#include "sim/scenario.hpp"
+
+namespace formsim::process {
+
+// Exit codes common to the processes (each main.cpp lists its own further ones).
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// Ends a run with an exit code and a message for stderr.
+struct Failure {
+  int code;
+  std::string message;
+};
+
+// Options of every process of a formation run (the same --scenario, --domain, --seed everywhere).
+struct ProcessOptions {
+  std::string scenario;
+  std::string dds = "cyclonedds";
+  int domain = 0;
+  std::string dds_config;
+  std::string out;
+  long long seed = -1;
+  double heartbeat_period_s = 0.1;
+};
+
+// Adds --version, --config, --scenario, --dds, --domain, --dds-config, --out (outputs_help says what
+// the process writes there), --seed and --heartbeat-period to `app`.
+void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help);
+
+// Parses the command line. Returns the exit code when parsing ends the command: 0 after --help or
+// --version, kExitBadInput (message on stderr naming the option) on bad input; nullopt to go on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
+
+// Loads o.scenario, applies --seed, defaults --out to out/<scenario name> and checks the vehicle
+// count against what a distributed run carries. On error prints "<program>: <what>" on stderr and
+// returns nullopt (the caller exits kExitBadInput).
+std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::string& program);
+
+// Creates OUT/telemetry; false (message on stderr) when it cannot.
+bool create_output_dirs(const ProcessOptions& o, const std::string& program);
+
+// "1, 2, 3": the scenario's vehicle ids, for messages.
+std::string vehicle_list(const sim::Scenario& sc);
+
+std::chrono::nanoseconds to_ns(double seconds);
+
+// Throws Failure{128 + N} once SIGINT/SIGTERM (N) has arrived (messaging::install_stop_signals).
+void throw_if_stopped();
+
+// Writes OUT/stats/<name>.json; a file that cannot be written is a warning on stderr, not a failure
+// of the run.
+void write_stats_file(const std::string& out_dir, const std::string& name, const nlohmann::json& stats,
+                      const std::string& program);
+
+// Accepted and rejected samples of a reader, rejections by reason (OUT/stats/*.json).
+nlohmann::json reader_stats_json(const messaging::ReaderStats& s);
+
+}  // namespace formsim::process
