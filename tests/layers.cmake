@@ -1,5 +1,5 @@
 # Layer rule, checked on the built binaries: no unit test executable of a model library (any
-# executable target named *_test under environment/, vehicle/ or coordinator/) may load a DDS library.
+# executable target named *_test under environment/, vehicle/, coordinator/ or sim/) may load a DDS library.
 # The configure-time check (formsim_check_layers) looks at CMake's link graph; this one looks at what
 # the dynamic linker actually resolves (ldd), so a dependency smuggled in some other way shows up too.
 # The list is rebuilt at every configure, so tests added later are checked without editing this file.
@@ -22,7 +22,7 @@ function(_formsim_collect_model_tests dir out)
 endfunction()
 
 set(_layer_tests "")
-foreach(layer environment vehicle coordinator)
+foreach(layer environment vehicle coordinator sim)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     _formsim_collect_model_tests(${PROJECT_SOURCE_DIR}/${layer} _found)
     list(APPEND _layer_tests ${_found})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # check_no_dds.sh LIST: LIST has one "target path" line per model-library unit test executable
 # (written by tests/layers.cmake). Fails if any of them is missing or loads libfastrtps, libfastcdr or
-# libddsc. An empty list (no model tests yet) passes.
+# libddsc. An empty list fails: it would mean the model tests were not found, not that they are clean.
 set -euo pipefail
 list=$1
 [[ -f "$list" ]] || { echo "layer check: $list not found (re-run cmake)" >&2; exit 1; }
@@ -21,4 +21,5 @@ while read -r target path; do
   fi
 done <"$list"
 echo "layer check: $n model unit test executables checked"
+if ((n == 0)); then echo "FAIL no model unit test executables listed in $list" >&2; exit 1; fi
 exit $fail
