@@ -50,9 +50,10 @@ formsim_formation_test(formation_strategy_six_vehicles 150 strategy formation-si
 # Relative attitude (Fig. 15) within a factor 2 of σ21, σ13, σ32 = 0.0015, 0.0015, 0.0014 deg.
 formsim_formation_test(formation_relative_attitude_rms 120 relative)
 
-# Start order: coordinator last, and shuffled, 0.4 s apart.
+# Start order: coordinator last, and shuffled (seed 5: vehicle-3, vehicle-1, coordinator, vehicle-2; seed 7
+# would shuffle into the default order, which the order case refuses), 0.4 s apart.
 formsim_formation_test(formation_start_order_reverse 120 order --order reverse --start-stagger 0.4)
-formsim_formation_test(formation_start_order_random 120 order --order random --order-seed 7 --start-stagger 0.4)
+formsim_formation_test(formation_start_order_random 120 order --order random --order-seed 5 --start-stagger 0.4)
 
 # A vehicle killed mid-run: noticed within 1 s (coordinator's clock), decision in coordinator.csv,
 # the other two finish.

@@ -151,6 +151,13 @@ def rejections(out, inject_out):
                 sent.setdefault(j["topic"], {}).setdefault(j["expect"], 0)
                 sent[j["topic"]][j["expect"]] += 1
     print("injected: " + json.dumps(sent))
+    # The injector forges every kind on both topics (apps/probe/inject.cpp); a run that injected
+    # fewer would leave the loop below checking less than it claims.
+    every_kind = {"non_finite", "non_unit_vector", "tick_in_past", "tick_too_far_ahead", "unknown_id", "duplicate_id"}
+    for topic in ("formsim/vehicle_state", "formsim/group_targets"):
+        missing = every_kind - set(sent.get(topic, {}))
+        if missing:
+            fail(f"the injector sent no {', '.join(sorted(missing))} sample on {topic}")
     readers = {"formsim/vehicle_state": [("coordinator", "vehicle_state")],
                "formsim/group_targets": [(f"vehicle-{i}", "group_targets") for i in (1, 2, 3)]}
     for topic, kinds in sent.items():

@@ -104,7 +104,14 @@ case "$case_name" in
     inprocess inproc formation-converse
     distributed dist formation-converse --dds mixed "${args[@]}"
     $check same-hash "$work/inproc" "$work/dist" || exit 1
-    grep -F "as 4 processes" "$work/dist.err" >&2
+    # The order took effect: the launcher announces the sequence in which it starts the processes.
+    line=$(grep -F "as 4 processes" "$work/dist.err") || die "the launcher did not announce its processes"
+    echo "$line" >&2
+    started=$(grep -o '\(vehicle-[0-9]*\|coordinator\) (' <<<"$line" | tr -d ' (' | tr '\n' ' ')
+    case " ${args[*]} " in
+      *" reverse "*) [[ "$started" == "vehicle-3 vehicle-2 vehicle-1 coordinator " ]] || die "--order reverse started: $started" ;;
+      *) [[ "$started" != "coordinator vehicle-1 vehicle-2 vehicle-3 " ]] || die "${args[*]} started in the default order" ;;
+    esac
     ;;
 
   vehicle-lost)
@@ -186,8 +193,11 @@ case "$case_name" in
       --realtime --speed 20 >"$work/int.out" 2>"$work/int.err" &
     launcher=$!
     for _ in $(seq 600); do grep -q "started: " "$out/logs/coordinator.log" 2>/dev/null && break; sleep 0.05; done
+    grep -q "started: " "$out/logs/coordinator.log" 2>/dev/null || die "the run did not start"
     sleep 1
     pids=$(sed -n 's/^# pid //p' "$out"/logs/*.log)
+    (($(echo $pids | wc -w) == 4)) || die "expected the pids of 4 processes in $out/logs, found: $pids"
+    for p in $pids; do kill -0 "$p" 2>/dev/null || die "process $p ended before the interrupt"; done
     kill -INT "$launcher"
     wait "$launcher"
     status=$?

@@ -84,11 +84,13 @@ if ((bad)); then
   # Only the good samples (the last $count the publisher printed) may arrive.
   tail -n "$count" "$work/pub.out" | sort >"$work/expected"
   for reason in non_finite non_unit_vector schema_mismatch unknown_id; do
-    grep -q "\"$reason\":1" <<<"$summary" || { echo "expected exactly one rejection for $reason: $summary" >&2; fail=1; }
+    grep -q "\"$reason\":1[,}]" <<<"$summary" || { echo "expected exactly one rejection for $reason: $summary" >&2; fail=1; }
     grep -q "rejected a sample on topic '[^']*': $reason" "$work/sub.err" \
       || { echo "no log line for rejection reason $reason" >&2; fail=1; }
   done
-  grep -q '"invalid_field":0' <<<"$summary" || { echo "unexpected invalid_field rejections: $summary" >&2; fail=1; }
+  for reason in invalid_field duplicate_id tick_in_past tick_too_far_ahead; do
+    grep -q "\"$reason\":0[,}]" <<<"$summary" || { echo "unexpected $reason rejections: $summary" >&2; fail=1; }
+  done
 else
   sort "$work/pub.out" >"$work/expected"
   grep -q '"rejected":{"schema_mismatch":0,"non_finite":0,"non_unit_vector":0,"unknown_id":0,"invalid_field":0,"duplicate_id":0,"tick_in_past":0,"tick_too_far_ahead":0}' \
