@@ -29,11 +29,14 @@ endfunction()
 formsim_formation_test(formation_hash_fastdds_cyclonedds_mixed_inprocess 240 hashes)
 
 # Each strategy converges, over DDS as in process (same hash). Limits: final largest pairwise angle
-# and every vehicle's final target error below 0.05 deg, five times seed 001's MEKF pointing RMS
-# (0.0094 deg, §VIII): the paper's figures end at that noise floor (measured here 0.005-0.017 deg
-# and 0.001-0.013 deg). Alignment (every pair < 1 deg for good) before the stated time: the paper
-# orders them converse (fastest, Fig. 18) < independent < leader-following / chief-first; measured
-# 76.6, 119.8, 183.8, 215.9 s, 115.2 s for six vehicles.
+# and every vehicle's final target error below 0.05 deg, five times seed 001's MEKF attitude
+# estimation RMS from a good start (0.0094 deg, §VIII): a vehicle cannot point better than it
+# knows its attitude, and the paper's figures end at that noise floor (measured here 0.005-0.017
+# deg and 0.001-0.013 deg). Alignment (every pair < 1 deg for good) before the stated time, a
+# regression guard about 1.2-1.3x the measured 76.6 (converse), 119.8 (independent), 183.8
+# (leader), 215.9 s (chief-first and deputies-relative), 115.2 s (six vehicles). The paper's order
+# of the strategies (converse fastest, Fig. 18) is asserted, paired per seed, in process by
+# tests/scenarios/scenario_figures_test.cpp (Figures.ConverseIsTheFastestStrategy...).
 formsim_formation_test(formation_strategy_independent 120 strategy formation-independent cyclonedds
                        --max-angle 0.05 --target-error 0.05 --aligned-before 150 --phase 0)
 formsim_formation_test(formation_strategy_leader_following 120 strategy formation-leader fastdds

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -303,6 +304,37 @@ TEST(Figures, ConverseStrategyAlignsTheGroup) {
   expect_within_factor_two(f["relative_attitude_rms_deg"]["2-1"].get<double>(), 0.0015, "σ21");
   expect_within_factor_two(f["relative_attitude_rms_deg"]["1-3"].get<double>(), 0.0015, "σ13");
   expect_within_factor_two(f["relative_attitude_rms_deg"]["3-2"].get<double>(), 0.0014, "σ32");
+}
+
+TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst) {
+  // §VIII (Figs. 16-18): the converse strategy aligns the group first; the strategies that make the
+  // deputies wait for or follow the chief are the slowest. Paired per seed: formation-converse.toml
+  // with only the strategy changed (600 s, long enough for every strategy to align), seeds 1-3.
+  for (std::uint64_t seed : {1, 2, 3}) {
+    std::map<coordinator::Strategy, double> aligned_s;
+    for (coordinator::Strategy st : {coordinator::Strategy::kIndependent, coordinator::Strategy::kLeaderFollowing,
+                                     coordinator::Strategy::kChiefFirst, coordinator::Strategy::kConverse}) {
+      Scenario sc = scenario("formation-converse");
+      ASSERT_TRUE(sc.coordinator.has_value());
+      sc.coordinator->config.strategy = st;
+      sc.duration_s = 600.0;
+      sc.seed = seed;
+      std::string name = coordinator::to_string(st);  // "leader following" -> "leader_following"
+      std::replace(name.begin(), name.end(), ' ', '_');
+      const std::string dir = out_dir("strategy-" + name, seed);
+      fs::remove_all(dir);
+      run_inprocess(sc, dir);
+      const json f = summarize(dir, sc, RunInfo{})["formation"];
+      ASSERT_TRUE(f["alignment_time_s"].is_number()) << coordinator::to_string(st) << " never aligned, seed " << seed;
+      aligned_s[st] = f["alignment_time_s"].get<double>();
+      RecordProperty("aligned_s_" + name + "_seed_" + std::to_string(seed), std::to_string(aligned_s[st]));
+    }
+    const double converse = aligned_s[coordinator::Strategy::kConverse];
+    const double independent = aligned_s[coordinator::Strategy::kIndependent];
+    EXPECT_LT(converse, independent) << "seed " << seed;
+    EXPECT_LT(independent, aligned_s[coordinator::Strategy::kLeaderFollowing]) << "seed " << seed;
+    EXPECT_LT(independent, aligned_s[coordinator::Strategy::kChiefFirst]) << "seed " << seed;
+  }
 }
 
 // ---- determinism ----
