@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -182,8 +183,21 @@ TEST(Lqr, DefaultPolesThrustersFasterThanWheels) {
   const AttitudeRegulator wheels(model, ActuatorMode::kWheels, kWheelWeights);
   const double slow_t = thrusters.closed_loop_eigenvalues().real().maxCoeff();
   const double slow_w = wheels.closed_loop_eigenvalues().real().maxCoeff();
-  EXPECT_NEAR(slow_t, -0.2682385, 1e-6);
-  EXPECT_NEAR(slow_w, -0.0729659, 1e-6);
+  // Per axis x = [δq, Δω], δq̇ = Δω/2, Δω̇ = u/J: the LQR closed loop is s² + 2ζω_n s + ω_n² with
+  // ω_n = (q_att/(4 r J²))^¼ and 2ζω_n = √(2ω_n² + q_rate/(r J²)). Its slower root, over the
+  // axes J = 18.5 (x, y) and 12 kg·m² (z). The eigen-solver and the CARE (residual ≤ 1e-13) agree
+  // with it to round-off: 1e-9 rad/s.
+  const auto slowest_pole = [](const LqrWeights& w) {
+    double slowest = -std::numeric_limits<double>::infinity();
+    for (double j : {18.5, 12.0}) {
+      const double wn = std::pow(w.attitude / (4.0 * w.control * j * j), 0.25);
+      const double zw = 0.5 * std::sqrt(2.0 * wn * wn + w.rate / (w.control * j * j));
+      slowest = std::max(slowest, zw < wn ? -zw : -zw + std::sqrt(zw * zw - wn * wn));
+    }
+    return slowest;
+  };
+  EXPECT_NEAR(slow_t, slowest_pole(kThrusterWeights), 1e-9);
+  EXPECT_NEAR(slow_w, slowest_pole(kWheelWeights), 1e-9);
   EXPECT_LT(slow_t, 3.0 * slow_w);
   for (int i = 0; i < 6; ++i) RecordProperty("thruster_pole_" + test::sci(i),
                                              test::sci(thrusters.closed_loop_eigenvalues()(i).real()) + "+" +
