@@ -242,10 +242,9 @@ TEST(TimeScales, AdvanceMatchesAFreshConversion) {
 TEST(SeedTime, AstronomyAnswersJulianDayOfTallinnExample) {
   // Seed 002 §3.3, 2017-05-11 18:00:00: a = 0, y = 6817, m = 2 as printed. The printed day number
   // J = 2457886 is one too many: the formula gives 2457885 (eraCal2jd agrees); and JD = J + (18 −
-  // 12)/24 = 2457885.25, printed "2357886.25" (DESIGN.md erratum: a typo for 2457885.25).
-  EXPECT_EQ((14 - 5) / 12, 0);
-  EXPECT_EQ(2017 + 4800 - 0, 6817);
-  EXPECT_EQ(5 + 12 * 0 - 3, 2);
+  // 12)/24 = 2457885.25, printed "2357886.25" (DESIGN.md erratum: a typo for 2457885.25). The
+  // intermediate a = (14 − 5) div 12 = 0, y = 2017 + 4800 − a = 6817, m = 5 + 12a − 3 = 2 are the
+  // printed ones; only the last step is off.
   EXPECT_EQ(julian_day_number(2017, 5, 11), 2457885);
   const JulianDate jd = julian_date(CalendarDateTime{2017, 5, 11, 18, 0, 0.0});
   EXPECT_EQ(jd.value(), 2457885.25);

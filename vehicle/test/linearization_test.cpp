@@ -127,15 +127,14 @@ TEST(Linearization, HeldReferenceMatchesTheExactJacobianAtTheCurrentRate) {
 }
 
 TEST(Linearization, IndependentOfTheReferenceAttitude) {
-  // The multiplicative form has no q̄_ref in A or B: no loss of rank at q_ref,4 = 0 (the additive
-  // form's ½(q4 I + [q×]) block is singular there).
+  // The multiplicative form has no q̄_ref in A or B (LinearizationPoint has none): the kinematic
+  // block is ½I at every reference attitude, so there is no loss of rank at q_ref,4 = 0, where the
+  // additive form's ½(q4 I + [q×]) block is singular (e.g. q̄_ref = [1 0 0 0]).
   const ControlPlantModel model;
   LinearizationPoint point;
   point.w_body_rad_s = Vec3(0.02, 0.01, -0.03);
   const AttitudeLinearModel lin = linearize(model, point, ActuatorMode::kThrusters);
   EXPECT_EQ(Mat3(lin.a.topRightCorner<3, 3>()), Mat3(0.5 * Mat3::Identity()));
-  const Mat3 additive_block = 0.5 * (0.0 * Mat3::Identity() + skew(Vec3(1.0, 0.0, 0.0)));  // q̄_ref = [1 0 0 0]
-  EXPECT_NEAR(additive_block.determinant(), 0.0, 1e-300);
 }
 
 TEST(Linearization, TrimsCancelTheGyroscopicTorque) {
