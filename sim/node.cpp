@@ -401,6 +401,12 @@ BeaconEmission VehicleNode::initial_beacon() const {
   return BeaconEmission{0, impl_->spec.id, arr(impl_->plant.params().initial_state.r_eci_m)};
 }
 
+void VehicleNode::open_telemetry(const std::string& telemetry_csv) {
+  if (impl_->csv || impl_->next != 0)
+    throw std::logic_error("vehicle " + std::to_string(impl_->spec.id) + ": telemetry opened twice or after the first tick");
+  impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, telemetry_columns(impl_->spec));
+}
+
 void VehicleNode::finish() {
   if (impl_->csv) {
     impl_->csv->close();
@@ -595,6 +601,7 @@ struct CoordinatorNode::Impl {
   std::vector<PairName> pairs;
   coordinator::GroupCoordinator gc;
   std::string strategy;
+  std::vector<std::string> columns;  // of the telemetry file
   std::unique_ptr<CsvWriter> csv;
   std::vector<double> row;
   std::int64_t next = 0;
@@ -603,7 +610,8 @@ struct CoordinatorNode::Impl {
         ids(sc.vehicle_ids()),
         pairs(formation_pairs(ids)),
         gc(sc.coordinator->config, ids),
-        strategy(coordinator::to_string(sc.coordinator->config.strategy)) {}
+        strategy(coordinator::to_string(sc.coordinator->config.strategy)),
+        columns(CoordinatorNode::telemetry_columns(sc)) {}
 };
 
 std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) {
@@ -627,11 +635,16 @@ std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) 
 CoordinatorNode::CoordinatorNode(const Scenario& scenario, const std::string& telemetry_csv) {
   if (!scenario.coordinator) throw std::invalid_argument("scenario '" + scenario.name + "' has no [coordinator]");
   impl_ = std::make_unique<Impl>(scenario);
-  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, telemetry_columns(scenario));
+  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, impl_->columns);
 }
 CoordinatorNode::~CoordinatorNode() = default;
 CoordinatorNode::CoordinatorNode(CoordinatorNode&&) noexcept = default;
 CoordinatorNode& CoordinatorNode::operator=(CoordinatorNode&&) noexcept = default;
+
+void CoordinatorNode::open_telemetry(const std::string& telemetry_csv) {
+  if (impl_->csv || impl_->next != 0) throw std::logic_error("coordinator: telemetry opened twice or after the first tick");
+  impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, impl_->columns);
+}
 
 void CoordinatorNode::finish() {
   if (impl_->csv) {

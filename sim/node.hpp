@@ -199,6 +199,11 @@ class VehicleNode {
   // not stamped k, not ascending or is this vehicle's own, or the command is not stamped k − 1 or
   // is for another vehicle.
   VehicleTickOutput tick(std::int64_t k, const VehicleTickInput& input);
+  // Starts the telemetry file now (created, truncated) for a node constructed without one: a
+  // process opens it only once the run has admitted it, so that a refused duplicate cannot truncate
+  // the file of the vehicle it duplicates. Throws std::logic_error after the first tick or when a
+  // file is already open.
+  void open_telemetry(const std::string& telemetry_csv);
   // Flushes and closes the telemetry file (also done by the destructor, which cannot report errors).
   void finish();
 
@@ -222,6 +227,9 @@ class CoordinatorNode {
 
   // Tick k (in order). Reports must be stamped k, ascending unique id (std::invalid_argument).
   CoordinatorTickOutput tick(std::int64_t k, const CoordinatorTickInput& input);
+  // As VehicleNode::open_telemetry (a second coordinator refused by the run must not truncate the
+  // file of the first).
+  void open_telemetry(const std::string& telemetry_csv);
   void finish();
 
   static std::vector<std::string> telemetry_columns(const Scenario& scenario);

@@ -111,7 +111,7 @@ class CoordinatorProcess {
         targets_(participant_.make_writer<m::GroupTargets>()),
         control_(participant_.make_writer<m::RunControl>()),
         states_(participant_.make_reader<m::VehicleState>(reader_options())) {
-    if (sc.coordinator) node_.emplace(sc, sim::coordinator_telemetry_path(c.out));
+    if (sc.coordinator) node_.emplace(sc);  // its telemetry file is opened when the run starts (loop())
     for (sim::VehicleId v : sc.vehicle_ids()) members_.push_back(Member{v, m::vehicle_participant_id(v)});
     presence_.set_scenario_digest(digest_);
     waitset_.attach(states_);
@@ -269,6 +269,7 @@ class CoordinatorProcess {
 
   // ---- the tick loop ----
   void loop() {
+    if (node_) node_->open_telemetry(sim::coordinator_telemetry_path(c_.out));
     // Tick -1: every vehicle's beacon of tick 0, relayed to all in GroupTargets(-1).
     std::vector<sim::BeaconEmission> beacons;
     collect(-1);

@@ -78,7 +78,7 @@ class VehicleProcess {
         me_(static_cast<sim::VehicleId>(c.id)),
         digest_(digest(c, sc)),
         my_id_(m::vehicle_participant_id(me_)),
-        node_(sc, me_, sim::vehicle_telemetry_path(c.out, me_)),
+        node_(sc, me_),  // its telemetry file is opened once the run has admitted this process (loop())
         participant_(m::Participant::create(*m::parse_vendor(c.dds), c.domain, options())),
         presence_(participant_, my_id_, m::ParticipantRole::kVehicle),
         states_(participant_.make_writer<m::VehicleState>()),
@@ -102,7 +102,9 @@ class VehicleProcess {
       heartbeat_->set_state(m::ParticipantState::kFailed);
       std::cerr << "formsim-vehicle " << me_ << ": error: " << f.message << "\n";
       node_.finish();
-      write_stats(f.message);
+      // A refused duplicate shares the run's output folder: it must not overwrite the stats of the
+      // process it duplicates (its reason is on stderr).
+      if (f.code != kExitDuplicate) write_stats(f.message);
       heartbeat_->stop();
       return f.code;
     }
@@ -226,6 +228,7 @@ class VehicleProcess {
   // ---- the tick loop ----
   void loop() {
     const m::RunControl& rc = *run_control_;
+    node_.open_telemetry(sim::vehicle_telemetry_path(c_.out, me_));
     heartbeat_->set_state(m::ParticipantState::kRunning);
     note("run '" + rc.run_id.str() + "' started: ticks " + std::to_string(rc.start_tick) + ".." + std::to_string(rc.end_tick));
     // Tick -1: only the beacon of tick 0, so the coordinator can hand every vehicle the others'.

@@ -173,8 +173,9 @@ case "$case_name" in
     launcher=$!
     timeout 60 "$probe" --dds fastdds --domain "$domain" --timeout 50 --name injector inject --victim vehicle-2 \
       --vehicles 3 --after-tick 100 --rounds 2 >"$work/inject.out" 2>"$work/inject.err" || die "the injector failed: $(cat "$work/inject.err")"
-    # A second formsim-vehicle --id 2 (own output folder): refused, told why, the run unharmed.
-    timeout 60 "$vehicle" --id 2 --scenario "$scen/relative-attitude.toml" --domain "$domain" --out "$work/duplicate" \
+    # A second formsim-vehicle --id 2, writing to the same output folder: refused, told why, the run
+    # unharmed (its telemetry file too: the hash below covers vehicle-2.csv).
+    timeout 60 "$vehicle" --id 2 --scenario "$scen/relative-attitude.toml" --domain "$domain" --out "$out" \
       >"$work/dup.out" 2>"$work/dup.err"
     dup_status=$?
     wait "$launcher" || die "formsim run failed: $(tail -n 3 "$work/dist.err")"
