@@ -87,6 +87,7 @@ struct Member {
   m::Id pid;                     // "vehicle-<id>"
   std::uint64_t nonce = 0;       // admitted instance
   bool active = true;            // not (yet) declared lost
+  bool announced_failed = false; // its status said FAILED; declared lost at the first tick it misses
   std::uint64_t heartbeat = 0;   // last status heartbeat number seen
   double max_silence_s = 0.0;    // longest silence seen while the coordinator waited for it
 };
@@ -117,7 +118,9 @@ class CoordinatorProcess {
     waitset_.attach(states_);
     waitset_.attach(presence_.reader());
     heartbeat_.emplace(presence_, to_ns(c.heartbeat_period_s));
-    std::string name = sc.name.substr(0, 23);
+    std::size_t cut = std::min<std::size_t>(sc.name.size(), 23);  // the run id holds 32 bytes
+    while (cut > 0 && cut < sc.name.size() && (static_cast<unsigned char>(sc.name[cut]) & 0xC0) == 0x80) --cut;  // UTF-8
+    std::string name = sc.name.substr(0, cut);
     run_id_ = m::Id(name + "-" + hex(presence_.instance_nonce()).substr(0, 8));
   }
 
@@ -128,15 +131,21 @@ class CoordinatorProcess {
       finish();
       return 0;
     } catch (const Failure& f) {
-      std::cerr << "formsim-coordinator: error: " << f.message << "\n";
-      abort_run();
-      write_stats(f.message);
-      heartbeat_->stop();
-      return f.code;
+      return fail(f);
+    } catch (const std::exception& e) {  // a bug or a library error: still end the run for everyone
+      return fail(Failure{kExitFailed, std::string("internal error: ") + e.what()});
     }
   }
 
  private:
+  // Tells the vehicles (ABORT, FAILED status), writes the stats, returns the exit code.
+  int fail(const Failure& f) {
+    std::cerr << "formsim-coordinator: error: " << f.message << "\n";
+    abort_run();
+    write_stats(f.message);
+    heartbeat_->stop();
+    return f.code;
+  }
   m::ParticipantOptions options() const {
     m::ParticipantOptions o;
     o.name = std::string(m::kCoordinatorId);
@@ -439,8 +448,14 @@ class CoordinatorProcess {
       Member* mb = member(s.participant_id);
       if (mb == nullptr || s.header.instance_nonce != mb->nonce) continue;
       liveness_.heard(mb->pid, now);
-      if (mb->active && s.state == m::ParticipantState::kFailed)
-        declare_lost(*mb, k, "announced that it failed");
+      if (mb->active && s.state == m::ParticipantState::kFailed) mb->announced_failed = true;
+    }
+    // Declared at the first tick whose state it did not send, never at one it did (its state of
+    // tick k may have arrived before or after its status: arrival order must not pick the tick).
+    auto it = reports_.find(k);
+    for (Member& mb : members_) {
+      if (mb.active && mb.announced_failed && (it == reports_.end() || it->second.count(mb.id) == 0))
+        declare_lost(mb, k, "announced that it failed");
     }
   }
 

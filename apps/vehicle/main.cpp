@@ -99,18 +99,24 @@ class VehicleProcess {
       finish();
       return 0;
     } catch (const Failure& f) {
-      heartbeat_->set_state(m::ParticipantState::kFailed);
-      std::cerr << "formsim-vehicle " << me_ << ": error: " << f.message << "\n";
-      node_.finish();
-      // A refused duplicate shares the run's output folder: it must not overwrite the stats of the
-      // process it duplicates (its reason is on stderr).
-      if (f.code != kExitDuplicate) write_stats(f.message);
-      heartbeat_->stop();
-      return f.code;
+      return fail(f);
+    } catch (const std::exception& e) {  // a bug or a library error: still say FAILED to the others
+      return fail(Failure{kExitFailed, std::string("internal error: ") + e.what()});
     }
   }
 
  private:
+  // Announces FAILED, closes the telemetry, writes the stats, returns the exit code.
+  int fail(const Failure& f) {
+    heartbeat_->set_state(m::ParticipantState::kFailed);
+    std::cerr << "formsim-vehicle " << me_ << ": error: " << f.message << "\n";
+    node_.finish();
+    // A refused duplicate shares the run's output folder: it must not overwrite the stats of the
+    // process it duplicates (its reason is on stderr).
+    if (f.code != kExitDuplicate) write_stats(f.message);
+    heartbeat_->stop();
+    return f.code;
+  }
   m::ParticipantOptions options() const {
     m::ParticipantOptions o;
     o.name = m::vehicle_participant_id(static_cast<sim::VehicleId>(c_.id)).str();
