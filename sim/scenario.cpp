@@ -367,8 +367,9 @@ void read_controller(const TableReader& v, const VehicleSpec& spec, ControllerSp
 
   const int wheels = static_cast<int>(spec.plant.dynamics.wheel_axes_body.cols());
   if (c.kind == ControllerKind::kMlqr && c.actuator == vehicle::ActuatorMode::kWheels) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd(spec.plant.dynamics.wheel_axes_body));
-    if (wheels < 3 || lu.rank() < 3) t->fail("actuator", "wheel control needs wheels whose axes span 3 dimensions");
+    if (wheels < 3) t->fail("actuator", "wheel control needs at least 3 wheels (vehicle.wheels.count is " + std::to_string(wheels) + ")");
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd(spec.plant.dynamics.wheel_axes_body));  // 3 × wheels, wheels ≥ 3
+    if (lu.rank() < 3) t->fail("actuator", "wheel control needs wheels whose axes span 3 dimensions");
   }
   if (c.kind == ControllerKind::kWheelReset) {
     if (wheels == 0) t->fail("kind", "wheel-reset needs wheels (vehicle.wheels.count)");

@@ -173,6 +173,8 @@ TEST(RunCli, MalformedScenariosAreRejectedNamingFileKeyAndProblem) {
   expect_rejected(bad("non-unit-quaternion"), "non-unit-quaternion.toml:4: vehicle[0].q_body_eci: not a unit quaternion");
   expect_rejected(bad("missing-sensor"), "missing-sensor.toml:10: vehicle[0].estimator.observations: the MEKF has no observation");
   expect_rejected(bad("bad-enum"), "bad-enum.toml:5: vehicle[0].estimator.attitude: \"ukf\" is not one of");
+  expect_rejected(bad("wheel-control-without-wheels"),
+                  "wheel-control-without-wheels.toml:9: vehicle[0].controller.actuator: wheel control needs at least 3 wheels");
   expect_rejected((work_dir() / "no-such-file.toml").string(), "no-such-file.toml: no such scenario file");
 }
 
