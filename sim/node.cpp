@@ -436,6 +436,15 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
 
   // Truth at tick k (before sensing: the gyro's random walk is the one this reading contains).
   const vehicle::DynamicsState x = m.plant.truth();
+  // A state that overflowed (values beyond the models' range in the scenario) would fill the
+  // telemetry with NaN while the run "succeeds": stop instead, naming the vehicle and the tick.
+  bool finite = x.w_body_rad_s.allFinite() && x.r_eci_m.allFinite() && x.v_eci_m_s.allFinite() &&
+                x.wheel_speed_rad_s.allFinite();
+  for (int i = 0; i < 4; ++i) finite = finite && std::isfinite(x.q_body_eci[i]);
+  if (!finite)
+    throw std::runtime_error("vehicle " + std::to_string(me) + ": the simulated true state is not finite at tick " +
+                             std::to_string(k) + " (t = " + std::to_string(t) +
+                             " s): the scenario's rates, positions, torques, inertia or noise are beyond the models' range");
   const Vec3 drift_true = m.spec.plant.gyro.constant_bias_rad_s + m.plant.gyro_random_walk_rad_s();
 
   m.env.r_sun_eci_m = r_sun;

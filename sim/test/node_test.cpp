@@ -224,6 +224,24 @@ TEST(Node, CommandsSwitchTheEstimatorAndStartAWheelReset) {
   EXPECT_EQ(t.rows[1][t.index("target_kind")], 0.0);
 }
 
+TEST(Node, AStateThatOverflowsStopsTheRunNamingVehicleAndTick) {
+  // 1e300 deg/s is finite and passes the scenario checks; its square is not: the first RK4 step
+  // overflows. The node must refuse to go on rather than write NaN telemetry.
+  const Scenario sc = parse_scenario(R"(
+duration_s = 1
+[[vehicle]]
+id = 4
+w_body_deg_s = [1e300, 0, 0]
+)", "overflow.toml");
+  try {
+    run_inprocess(sc, fresh_dir("overflow"));
+    FAIL() << "the run went on with a non-finite state";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle 4: the simulated true state is not finite at tick 1"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Node, PlainValuesConvertExactly) {
   coordinator::VehicleCommand c;
   c.vehicle = 3;
