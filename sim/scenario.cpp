@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -536,6 +537,19 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
   const std::int64_t seed = root.integer("seed", 1);
   if (seed < 0) root.fail("seed", "must be >= 0");
   sc.seed = static_cast<std::uint64_t>(seed);
+  // A whole number of ticks, and a bounded one: every tick writes a telemetry row per vehicle.
+  constexpr double kMaxTicks = 1e8;
+  const double steps = sc.duration_s / sc.step_s;
+  const auto g = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", x);
+    return std::string(b);
+  };
+  if (!(steps <= kMaxTicks))
+    root.fail("duration_s", "is " + g(steps) + " steps of step_s; at most 1e8 per run (split a longer study)");
+  if (std::fabs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
+    root.fail("duration_s", "must be a whole number of step_s (" + g(sc.duration_s) + " s / " + g(sc.step_s) + " s = " +
+                                g(steps) + " steps)");
   if (sc.ticks() < 1) root.fail("duration_s", "must be at least one step_s");
   sc.steady_state_start_s = non_negative(root, "steady_state_start_s", 0.0);
   if (!(sc.steady_state_start_s < sc.duration_s)) root.fail("steady_state_start_s", "must be before duration_s");

@@ -138,6 +138,17 @@ TEST(Scenario, StructuralErrors) {
             "s.toml:4: vehicle[0].controller.kind: wheel-reset needs wheels (vehicle.wheels.count)");
 }
 
+TEST(Scenario, DurationIsABoundedWholeNumberOfSteps) {
+  EXPECT_EQ(error_of("duration_s = 0.15\n[[vehicle]]\nid = 1\n"),
+            "s.toml:1: duration_s: must be a whole number of step_s (0.15 s / 0.1 s = 1.5 steps)");
+  EXPECT_EQ(error_of("duration_s = 0.05\n[[vehicle]]\nid = 1\n"),
+            "s.toml:1: duration_s: must be a whole number of step_s (0.05 s / 0.1 s = 0.5 steps)");
+  EXPECT_EQ(error_of("duration_s = 1e300\n[[vehicle]]\nid = 1\n"),
+            "s.toml:1: duration_s: is 1e+301 steps of step_s; at most 1e8 per run (split a longer study)");
+  EXPECT_EQ(error_of("duration_s = 0.3\n[[vehicle]]\nid = 1\n"), "");  // 0.3 / 0.1 = 2.9999999999999996
+  EXPECT_EQ(error_of("duration_s = 1e7\n[[vehicle]]\nid = 1\n"), "");  // 1e8 ticks: the limit itself
+}
+
 TEST(Scenario, MissingFileIsAScenarioError) {
   try {
     load_scenario("no/such/scenario.toml");
