@@ -1,8 +1,11 @@
 #include "sim/runner.hpp"
 
+#include <utility>
+
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "sim/node.hpp"
@@ -20,10 +23,28 @@ std::string formation_telemetry_path(const std::string& out_dir) {
   return (std::filesystem::path(telemetry_dir(out_dir)) / "formation.csv").string();
 }
 
+void remove_run_outputs(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  const fs::path out(out_dir);
+  std::vector<fs::path> stale;
+  std::error_code ec;
+  for (const auto& [sub, extension] : {std::pair<const char*, const char*>{"telemetry", ".csv"}, {"stats", ".json"}}) {
+    if (!fs::is_directory(out / sub, ec)) continue;
+    for (const auto& e : fs::directory_iterator(out / sub, ec))
+      if (e.is_regular_file(ec) && e.path().extension() == extension) stale.push_back(e.path());
+  }
+  if (fs::is_regular_file(out / "summary.json", ec)) stale.push_back(out / "summary.json");
+  for (const fs::path& f : stale) {
+    fs::remove(f, ec);
+    if (ec) throw std::runtime_error(f.string() + ": cannot remove the file of an earlier run (" + ec.message() + ")");
+  }
+}
+
 RunResult run_inprocess(const Scenario& scenario, const std::string& out_dir, const RunOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(telemetry_dir(out_dir), ec);
   if (ec) throw std::runtime_error(telemetry_dir(out_dir) + ": cannot create the directory (" + ec.message() + ")");
+  remove_run_outputs(out_dir);
 
   std::vector<VehicleNode> vehicles;
   vehicles.reserve(scenario.vehicles.size());

@@ -36,8 +36,14 @@ struct RunResult {
   double wall_s = 0.0;     // wall time of the tick loop (runner bookkeeping only; no model reads a clock)
 };
 
-// Creates OUT/telemetry/ (and OUT) if needed. Throws std::runtime_error on I/O errors.
+// Creates OUT/telemetry/ (and OUT) if needed and removes what an earlier run left there (see
+// remove_run_outputs). Throws std::runtime_error on I/O errors.
 RunResult run_inprocess(const Scenario& scenario, const std::string& out_dir, const RunOptions& options = {});
+
+// Removes the files a run writes into OUT — telemetry/*.csv, stats/*.json, summary.json — so that
+// those of an earlier run (e.g. of a vehicle this scenario does not have) cannot be mistaken for
+// this run's. Nothing else in OUT is touched. Throws std::runtime_error when a file cannot be removed.
+void remove_run_outputs(const std::string& out_dir);
 
 std::string telemetry_dir(const std::string& out_dir);
 std::string vehicle_telemetry_path(const std::string& out_dir, VehicleId id);

@@ -479,10 +479,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     fs::create_directories(out / sub, ec);
     if (ec) throw std::runtime_error((out / sub).string() + ": cannot create (" + ec.message() + ")");
   }
-  // Files of an earlier run in the same folder would be mistaken for this run's.
-  for (const char* sub : {"telemetry", "stats"})
-    for (const auto& e : fs::directory_iterator(out / sub, ec))
-      if (e.path().extension() == ".csv" || e.path().extension() == ".json") fs::remove(e.path(), ec);
+  sim::remove_run_outputs(out_dir);  // files of an earlier run would be mistaken for this run's
 
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {
     a.insert(a.end(), {"--scenario", scenario_path, "--dds", vendor, "--domain", std::to_string(domain.domain()), "--out", out_dir,

@@ -242,6 +242,27 @@ w_body_deg_s = [1e300, 0, 0]
   }
 }
 
+TEST(Node, ARunRemovesTheOutputsOfAnEarlierRunInItsFolder) {
+  // A three-vehicle run, then a one-vehicle run into the same folder: summarize() of the second
+  // must not find the first's vehicle-2/3 and coordinator files, and nothing else is touched.
+  const std::string dir = fresh_dir("reuse");
+  const Scenario three = parse_scenario(kFormation, "formation.toml");
+  run_inprocess(three, dir);
+  summarize(dir, three, RunInfo{});
+  ASSERT_TRUE(fs::exists(coordinator_telemetry_path(dir)));
+  ASSERT_TRUE(fs::exists(formation_telemetry_path(dir)));
+  { std::ofstream(fs::path(dir) / "notes.txt") << "mine\n"; }
+  const Scenario one = parse_scenario("duration_s = 1\n[[vehicle]]\nid = 1\n", "one.toml");
+  run_inprocess(one, dir);
+  EXPECT_TRUE(fs::exists(vehicle_telemetry_path(dir, 1)));
+  EXPECT_FALSE(fs::exists(vehicle_telemetry_path(dir, 2)));
+  EXPECT_FALSE(fs::exists(vehicle_telemetry_path(dir, 3)));
+  EXPECT_FALSE(fs::exists(coordinator_telemetry_path(dir)));
+  EXPECT_FALSE(fs::exists(formation_telemetry_path(dir)));
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "notes.txt"));
+  EXPECT_EQ(summarize(dir, one, RunInfo{})["steps"], 10);
+}
+
 TEST(Node, PlainValuesConvertExactly) {
   coordinator::VehicleCommand c;
   c.vehicle = 3;
