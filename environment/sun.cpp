@@ -244,7 +244,9 @@ SunriseSunset sunrise_sunset(const CalendarDateTime& date, const Geodetic& site,
   midnight.hour = 0;
   midnight.minute = 0;
   midnight.second = 0.0;
-  const TimeScales t0 = time_scales_from_utc(midnight, dut1_s);
+  // The site's mean solar day: local mean midnight is UTC midnight − λ/15° h (at λ = 180° the UTC
+  // day would hold the sunset of one local day and the sunrise of the next).
+  const TimeScales t0 = advance(time_scales_from_utc(midnight, dut1_s), -site.longitude_rad / (2.0 * kPi) * kSecondsPerDay);
   const auto altitude = [&](double seconds) {
     return sun_sky_position(advance(t0, seconds), site, SunModel::kPrecise).altitude_rad;
   };

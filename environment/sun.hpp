@@ -108,12 +108,13 @@ void horizontal_from_ecef(const Eigen::Vector3d& direction_ecef, const Geodetic&
 
 // ---- sunrise and sunset ----
 struct SunriseSunset {
-  std::optional<double> sunrise_jd_utc;  // empty: no rise that UTC day (polar day/night)
+  std::optional<double> sunrise_jd_utc;  // empty: no rise that day (polar day/night)
   std::optional<double> sunset_jd_utc;
   double transit_jd_utc = 0.0;           // highest altitude during the day
   double transit_altitude_rad = 0.0;
 };
-// Times on the UTC calendar day `date` when the precise Sun's geometric centre is at
+// Times (as UTC Julian dates) within the site's local mean solar day of `date` — from local mean
+// midnight, UTC midnight − λ/15° h, for 24 h — when the precise Sun's geometric centre is at
 // `altitude_rad` (default −0.833°: 34′ of refraction plus 16′ semidiameter, the almanac
 // convention). Found by bracketing on a 10-minute grid and bisecting to < 0.1 s.
 SunriseSunset sunrise_sunset(const CalendarDateTime& date, const Geodetic& site,

@@ -404,8 +404,9 @@ struct SunriseOptions : Common {
 };
 
 void run_sunrise(const SunriseOptions& o) {
-  const std::string text = o.date.size() == 10 ? o.date + "T00:00:00" : o.date;
-  const env::CalendarDateTime day = for_option("--date", [&] { return env::parse_iso8601(text); });
+  if (o.date.size() != 10 || o.date[4] != '-' || o.date[7] != '-')
+    bad("--date", "'" + o.date.substr(0, 40) + "' is not a date YYYY-MM-DD");
+  const env::CalendarDateTime day = for_option("--date", [&] { return env::parse_iso8601(o.date + "T00:00:00"); });
   const env::Geodetic site{o.lat * kDegToRad, o.lon * kDegToRad, o.height_km * 1e3};
   const env::SunriseSunset s = for_option("--date", [&] { return env::sunrise_sunset(day, site); });
   json j;
@@ -413,17 +414,19 @@ void run_sunrise(const SunriseOptions& o) {
   j["sunset_utc"] = s.sunset_jd_utc ? json(format_utc(*s.sunset_jd_utc)) : json(nullptr);
   j["transit_utc"] = format_utc(s.transit_jd_utc);
   j["transit_alt_deg"] = s.transit_altitude_rad * kRadToDeg;
-  if (s.sunrise_jd_utc && s.sunset_jd_utc) {
+  if (s.sunrise_jd_utc && s.sunset_jd_utc && *s.sunset_jd_utc > *s.sunrise_jd_utc) {
     j["day_length_h"] = (*s.sunset_jd_utc - *s.sunrise_jd_utc) * 24.0;
   }
-  j["convention"] = "centre of the Sun at -0.833 deg (refraction + semidiameter), precise model, UTC day";
+  j["convention"] =
+      "centre of the Sun at -0.833 deg (refraction + semidiameter), precise model, the site's local mean solar day "
+      "(from UTC midnight - lon/15 h, 24 h)";
   emit(j, o.text);
 }
 
 void add_sunrise(CLI::App* env_cmd) {
   auto o = std::make_shared<SunriseOptions>();
   CLI::App* cmd = env_cmd->add_subcommand("sunrise", "Sunrise, transit and sunset on a UTC day at a site");
-  cmd->add_option("--date", o->date, "UTC day, YYYY-MM-DD")->required();
+  cmd->add_option("--date", o->date, "Local date at the site, YYYY-MM-DD (its mean solar day: from UTC midnight - lon/15 h)")->required();
   add_lat(cmd, o->lat, "Geodetic latitude, degrees, north positive")->required();
   add_lon(cmd, o->lon)->required();
   cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (default 0)")

@@ -352,6 +352,28 @@ TEST(Sun, SunriseSunsetTallinn) {
   EXPECT_NEAR(aa.transit_jd, s.transit_jd_utc, 2.0 / 1440.0);
 }
 
+TEST(Sun, SunriseSunsetOfTheLocalDayAtAnyLongitude) {
+  // Far from Greenwich the UTC day would hold one local day's sunset and the next one's sunrise:
+  // rise < transit < set within the local mean solar day, and the day's length is that of the
+  // hour-angle formula (as for Tallinn above: 4 min) whatever the longitude.
+  for (double lon_deg : {-180.0, -100.0, 0.0, 100.0, 150.0, 180.0}) {
+    const Geodetic site{60.0 * kDegToRad, lon_deg * kDegToRad, 0.0};
+    const SunriseSunset s = sunrise_sunset(CalendarDateTime{2022, 6, 21, 0, 0, 0.0}, site);
+    ASSERT_TRUE(s.sunrise_jd_utc && s.sunset_jd_utc) << lon_deg;
+    EXPECT_LT(*s.sunrise_jd_utc, s.transit_jd_utc) << lon_deg;
+    EXPECT_LT(s.transit_jd_utc, *s.sunset_jd_utc) << lon_deg;
+    const CalendarDateTime noon = calendar_date(JulianDate{s.transit_jd_utc, 0.0});
+    const double dec = sun_sky_position(time_scales_from_utc(noon), site, SunModel::kPrecise).declination_rad;
+    const double h0 = -0.833 * kDegToRad;
+    const double cos_h = (std::sin(h0) - std::sin(site.latitude_rad) * std::sin(dec)) / (std::cos(site.latitude_rad) * std::cos(dec));
+    const double day_h = 2.0 * std::acos(cos_h) * kRadToDeg / 15.0 / 1.0027379;
+    EXPECT_NEAR((*s.sunset_jd_utc - *s.sunrise_jd_utc) * 24.0, day_h, 4.0 / 60.0) << lon_deg;
+    // Local mean noon is 12 h − λ/15° h UTC; transit is within the equation of time (≤ 17 min) of it.
+    const double mean_noon_jd = 2459751.5 + 0.5 - lon_deg / 360.0;
+    EXPECT_NEAR(s.transit_jd_utc, mean_noon_jd, 17.0 / 1440.0) << lon_deg;
+  }
+}
+
 TEST(Sun, MidnightSunHasNoSunset) {
   const Geodetic tromso{69.65 * kDegToRad, 18.96 * kDegToRad, 0.0};
   const SunriseSunset s = sunrise_sunset(CalendarDateTime{2021, 6, 21, 0, 0, 0.0}, tromso);

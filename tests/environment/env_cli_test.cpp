@@ -206,6 +206,16 @@ TEST(EnvCli, EclipseBehindTheEarth) {
   EXPECT_FALSE(lit["in_shadow"].get<bool>());
 }
 
+TEST(EnvCli, SunriseOfTheLocalDayFarFromGreenwich) {
+  // 60° N 150° E on the June solstice: the hour-angle formula cos H₀ = (sin h₀ − sin φ sin δ) /
+  // (cos φ cos δ) with δ = 23.44°, h₀ = −0.833° gives 18.82 h of solar day; δ moves < 0.01° that day.
+  // 0.1 h covers the sidereal/solar and refraction-model differences (sun_test.cpp: 4 min).
+  const json j = run_json({"env", "sunrise", "--date", "2022-06-21", "--lat", "60", "--lon", "150"});
+  EXPECT_NEAR(j["day_length_h"].get<double>(), 18.82, 0.1);
+  EXPECT_LT(j["sunrise_utc"].get<std::string>(), j["transit_utc"].get<std::string>());
+  EXPECT_LT(j["transit_utc"].get<std::string>(), j["sunset_utc"].get<std::string>());
+}
+
 TEST(EnvCli, OrbitSeedInitialCondition) {
   const json j = run_json({"env", "orbit", "--dt-s", "1000"});
   EXPECT_EQ(vec(j["initial"]["r_km"]), Eigen::Vector3d(0.0, 9400.0, 0.0));
@@ -252,6 +262,7 @@ TEST(EnvCli, RejectsBadInputWithExitTwoNamingTheArgument) {
   expect_rejected({"env", "site", "--lat", "95", "--lon", "0"}, "--lat", "95");
   expect_rejected({"env", "site", "--lat", "north", "--lon", "0"}, "--lat", "not a number");
   expect_rejected({"env", "site", "--lon", "0"}, "--lat", "required");
+  expect_rejected({"env", "sunrise", "--date", "2022-03-24T12:00:00Z", "--lat", "0", "--lon", "0"}, "--date", "YYYY-MM-DD");
   expect_rejected({"env", "sun", "--utc", "2020-01-01T00:00:00", "--model", "vsop"}, "--model");
   expect_rejected({"env", "sun-altaz", "--utc", "2020-01-01T00:00:00", "--lat", "-91", "--lon", "0"}, "--lat");
   expect_rejected({"env", "igrf", "--year", "1850", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--year", "1850");
