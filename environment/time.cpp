@@ -263,8 +263,16 @@ std::string format_iso8601(const CalendarDateTime& date, int second_decimals) {
   }
   char buffer[64];
   const int width = second_decimals > 0 ? 3 + second_decimals : 2;
+  // Rounded to the decimals, except where that would carry into the next minute (59.9996 s would
+  // print as a second 60 that does not exist; 60.9996 s of a leap second as 61): there the seconds
+  // are cut, one unit of the last digit early at most.
+  const double scale = std::pow(10.0, second_decimals);
+  double second = date.second;
+  if (std::round(second * scale) / scale >= std::floor(second) + 1.0 && std::floor(second) + 1.0 >= 60.0) {
+    second = (std::floor(second) + 1.0 - 1.0 / scale);
+  }
   std::snprintf(buffer, sizeof buffer, "%04d-%02d-%02dT%02d:%02d:%0*.*f", date.year, date.month,
-                date.day, date.hour, date.minute, width, second_decimals, date.second);
+                date.day, date.hour, date.minute, width, second_decimals, second);
   return buffer;
 }
 

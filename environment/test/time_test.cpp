@@ -312,6 +312,13 @@ TEST(Iso8601, ParsesTheSpecifiedForms) {
   EXPECT_DOUBLE_EQ(parse_iso8601("2022-03-24T12:02:07.125Z").second, 7.125);
   EXPECT_DOUBLE_EQ(parse_iso8601("2016-12-31T23:59:60.5Z").second, 60.5);
   EXPECT_EQ(format_iso8601(a), "2022-03-24T12:02:00.000");
+  // Rounded to the decimals, but never into a second 60 (or 61 in a leap second) that the minute
+  // does not have: there the seconds are cut.
+  EXPECT_EQ(format_iso8601(parse_iso8601("2022-03-24T12:02:07.1236")), "2022-03-24T12:02:07.124");
+  EXPECT_EQ(format_iso8601(parse_iso8601("2022-03-24T12:02:58.9996")), "2022-03-24T12:02:59.000");
+  EXPECT_EQ(format_iso8601(parse_iso8601("2022-03-24T23:59:59.9999999")), "2022-03-24T23:59:59.999");
+  EXPECT_EQ(format_iso8601(parse_iso8601("2016-12-31T23:59:60.9996")), "2016-12-31T23:59:60.999");
+  EXPECT_EQ(format_iso8601(parse_iso8601("2022-03-24T12:02:59.9996"), 0), "2022-03-24T12:02:59");
 }
 
 TEST(Iso8601, ErrorsNameWhatIsWrong) {
