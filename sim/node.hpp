@@ -60,6 +60,7 @@ inline constexpr std::uint32_t kHealthLosLost = 1u << 3;
 
 inline constexpr std::size_t kMaxWheelsOnWire = 8;    // bound of wheel_speed_rad_s (IDL sequence<double, 8>)
 inline constexpr std::size_t kMaxLosPerReport = 16;   // bound of VehicleReportValue::los
+static_assert(kMaxFormationSize == kMaxLosPerReport + 1, "a formation's vehicle reports the lines of sight to all others");
 
 // A vehicle's beacon at one tick: its TRUE position, which the other vehicles' focal-plane model
 // images (the beam model needs the geometry; no estimate is involved).

@@ -406,7 +406,8 @@ void read_targets(const TableReader& v, const Scenario& sc, VehicleSpec& spec) {
 VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   VehicleSpec spec;
   const std::int64_t id = v.integer("id");
-  if (id < 0 || id > 0xFFFFFFFFLL) v.fail("id", "must be in [0, 4294967295]");
+  // 0 is the coordinator's "no vehicle" (no chief, a decision about the whole formation).
+  if (id < 1 || id > 0xFFFFFFFFLL) v.fail("id", "must be in [1, 4294967295]");
   spec.id = static_cast<VehicleId>(id);
 
   vehicle::PlantParams& p = spec.plant;
@@ -567,6 +568,9 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
 
   const std::vector<TableReader> vehicles = root.tables("vehicle");
   if (vehicles.empty()) root.fail("vehicle", "missing: at least one [[vehicle]] table is required");
+  if (vehicles.size() > kMaxScenarioVehicles)
+    root.fail("vehicle", std::to_string(vehicles.size()) + " [[vehicle]] tables; a scenario holds at most " +
+                             std::to_string(kMaxScenarioVehicles) + " (one telemetry file each)");
   for (const TableReader& v : vehicles) {
     VehicleSpec spec = read_vehicle(v, sc);
     for (const auto& other : sc.vehicles)
@@ -576,6 +580,10 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
   std::sort(sc.vehicles.begin(), sc.vehicles.end(), [](const VehicleSpec& a, const VehicleSpec& b) { return a.id < b.id; });
 
   if (auto c = root.table("coordinator")) {
+    if (sc.vehicles.size() > kMaxFormationSize)
+      c->fail("", std::to_string(sc.vehicles.size()) + " vehicles; a formation holds at most " +
+                      std::to_string(kMaxFormationSize) + " (each vehicle reports its lines of sight to at most " +
+                      std::to_string(kMaxFormationSize - 1) + " others)");
     sc.coordinator = read_coordinator(*c, sc);
   }
   for (std::size_t i = 0; i < vehicles.size(); ++i) {

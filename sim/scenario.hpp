@@ -104,6 +104,11 @@ struct CoordinatorSpec {
   double alignment_threshold_rad = environment::kDegToRad;  // 1° (§VII), for alignment_time_s
 };
 
+// Bounds of a scenario: every vehicle writes a telemetry file, and a formation's vehicle reports
+// the lines of sight to at most kMaxLosPerReport = 16 others (sim/node.hpp).
+inline constexpr std::size_t kMaxScenarioVehicles = 256;
+inline constexpr std::size_t kMaxFormationSize = 17;
+
 struct Scenario {
   std::string name;  // file stem unless `name` is given
   std::string description;

@@ -138,6 +138,18 @@ TEST(Scenario, StructuralErrors) {
             "s.toml:4: vehicle[0].controller.kind: wheel-reset needs wheels (vehicle.wheels.count)");
 }
 
+TEST(Scenario, VehicleIdsAndCountsAreBounded) {
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 0\n"), "s.toml:2: vehicle[0].id: must be in [1, 4294967295]");
+  std::string eighteen = "[coordinator]\nstrategy = \"converse\"\n";
+  for (int i = 1; i <= 18; ++i) eighteen += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
+  EXPECT_EQ(error_of(eighteen),
+            "s.toml:1: coordinator: 18 vehicles; a formation holds at most 17 (each vehicle reports its lines of sight "
+            "to at most 16 others)");
+  std::string many;
+  for (int i = 1; i <= 257; ++i) many += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
+  EXPECT_EQ(error_of(many), "s.toml:1: vehicle: 257 [[vehicle]] tables; a scenario holds at most 256 (one telemetry file each)");
+}
+
 TEST(Scenario, DurationIsABoundedWholeNumberOfSteps) {
   EXPECT_EQ(error_of("duration_s = 0.15\n[[vehicle]]\nid = 1\n"),
             "s.toml:1: duration_s: must be a whole number of step_s (0.15 s / 0.1 s = 1.5 steps)");
