@@ -94,9 +94,12 @@ Eigen::Vector3d parse_vector3(const std::string& option, const std::string& text
       bad(option, "'" + item + "' is not a number (expected X,Y,Z)");
     }
   }
-  if (values.size() != 3) {
-    bad(option, "expected three comma-separated numbers X,Y,Z, got '" + text + "'");
+  if (values.size() != 3 || (!text.empty() && text.back() == ',')) {
+    bad(option, "expected three comma-separated numbers X,Y,Z, got '" + text.substr(0, 80) + "'");
   }
+  // Components beyond 1e9 (km: 7 au; km/s: 3000 c) are no position or velocity these models take.
+  for (double v : values)
+    if (std::fabs(v) > 1e9) bad(option, "component " + number_text(v) + " outside [-1e9, 1e9]");
   return Eigen::Vector3d(values[0], values[1], values[2]);
 }
 
@@ -571,11 +574,16 @@ void add_igrf(CLI::App* env_cmd) {
   auto o = std::make_shared<IgrfOptions>();
   CLI::App* cmd = env_cmd->add_subcommand("igrf", "IGRF-14 geomagnetic field (1900-2030) at a position");
   o->utc_opt = add_utc(cmd, o->utc);
-  o->year_opt = cmd->add_option("--year", o->year, "Decimal year, e.g. 2025.5 (instead of --utc)");
+  o->year_opt = cmd->add_option("--year", o->year, "Decimal year, e.g. 2025.5 (instead of --utc)")
+                    ->check(in_range(-1e6, 1e6, "year", ""));  // a number; the model's own range check names its span
   add_lat(cmd, o->lat, "Latitude, degrees, north positive (geodetic; geocentric with --geocentric)")->required();
   add_lon(cmd, o->lon)->required();
-  o->alt_opt = cmd->add_option("--alt-km", o->alt_km, "Height above the WGS-84 ellipsoid, km (>= 0)");
-  o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric)");
+  // Finite and bounded (1e6 km, 157 Earth radii: far beyond where an internal-field model means
+  // anything); below the surface is the model's own error, which names the height.
+  o->alt_opt = cmd->add_option("--alt-km", o->alt_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
+                   ->check(in_range(-1e6, 1e6, "height", "km"));
+  o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric)")
+                      ->check(in_range(0.0, 1e6, "radius", "km"));
   cmd->add_flag("--geocentric", o->geocentric, "Latitude is geocentric and the position a radius; NED spherical");
   cmd->add_option("--file", o->file, "Read the IAGA coefficient table from this file instead of the embedded one")
       ->check(CLI::ExistingFile);

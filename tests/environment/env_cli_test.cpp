@@ -271,6 +271,10 @@ TEST(EnvCli, RejectsBadInputWithExitTwoNamingTheArgument) {
   expect_rejected({"env", "igrf", "--year", "2020", "--geocentric", "--lat", "0", "--lon", "0", "--radius-km", "6000"},
                   "--radius-km", "below");
   expect_rejected({"env", "igrf", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--utc/--year");
+  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--alt-km", "inf"}, "--alt-km", "not a number");
+  expect_rejected({"env", "igrf", "--year", "", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--year", "not a number");
+  expect_rejected({"env", "eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=-1e200,0,0"}, "--r-eci-km", "outside");
+  expect_rejected({"env", "eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=7000,0,0,"}, "--r-eci-km", "three");
   expect_rejected({"env", "igrf", "--utc", "2020-01-01T00:00:00", "--year", "2020", "--lat", "0", "--lon", "0", "--alt-km", "0"},
                   "--utc/--year");
   expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0"}, "--alt-km");
