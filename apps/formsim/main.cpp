@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
                "formsim"};
   app.set_version_flag("--version", formsim::kVersion);
   app.set_config("--config", "", "Read options from a TOML FILE, one section per subcommand: [env.igrf] lat = 45");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.require_subcommand(1);
   app.footer(
       "Examples (scenarios/README.md describes the scenario files; 'formsim run --help', 'formsim env --help'):\n"
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
     const std::vector<std::string> left = deepest(app)->remaining();
     if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && !left.empty()) {
       return bad_input(app, "'" + left.front() + "' is not a subcommand of '" + command_path(app) + "'");
+    }
+    if (dynamic_cast<const CLI::ConfigError*>(&e) != nullptr) {  // "INI was not able to parse env.time.bogus"
+      return bad_input(app, std::string("--config: ") + e.what() + " (an unknown section or key, or not TOML)");
     }
     return bad_input(app, e.what());
   } catch (const std::invalid_argument& e) {

@@ -352,6 +352,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("formsim-probe ") + formsim::kVersion);
   app.set_config("--config", "", "Read options from a TOML/INI file (keys are the long option names; "
                                  "subcommand options go in a [publish] or [receive] section)");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.footer(
       "Examples (two terminals, any start order):\n"
       "  formsim-probe --dds cyclonedds --domain 7 receive --expect 10\n"

@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help) {
   app.set_version_flag("--version", program + " " + formsim::kVersion);
   app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.add_option("--scenario", o.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--dds", o.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();

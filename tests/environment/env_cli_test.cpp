@@ -246,8 +246,16 @@ TEST(EnvCli, TextHelpVersionAndConfig) {
     out << "[env.site]\nlat = 43.6532\nlon = -79.2832\nheight-km = 0.076\nellipsoid = \"seed\"\n";
   }
   const json j = run_json({"--config", cfg.string(), "env", "site"});
-  std::filesystem::remove(cfg);
   EXPECT_NEAR(j["r_ecef_km"][0].get<double>(), 859.52248524, 5e-9);
+  {  // a misspelt key is bad input, not ignored
+    std::ofstream out(cfg);
+    out << "[env.site]\nlat = 43.6532\nlon = -79.2832\nheigth-km = 0.076\n";
+  }
+  const Result misspelt = run({"--config", cfg.string(), "env", "site"});
+  std::filesystem::remove(cfg);
+  EXPECT_EQ(misspelt.status, 2);
+  EXPECT_NE(misspelt.err.find("--config"), std::string::npos) << misspelt.err;
+  EXPECT_NE(misspelt.err.find("heigth-km"), std::string::npos) << misspelt.err;
 }
 
 // ---------------------------------------------------------------- bad input
