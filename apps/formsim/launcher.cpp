@@ -16,6 +16,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +33,18 @@
 
 namespace formsim::app {
 namespace {
+
+// A double as a command-line argument that parses back to the same value (std::to_string keeps
+// six decimals: 1e-7 s would reach a child as 0).
+std::string exact(double x) {
+  char b[32];
+  for (int digits = 15; digits <= 17; ++digits) {  // the shortest that reads back as x
+    std::snprintf(b, sizeof b, "%.*g", digits, x);
+    if (std::strtod(b, nullptr) == x) break;
+  }
+  return b;
+}
+
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -483,8 +496,8 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
 
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {
     a.insert(a.end(), {"--scenario", scenario_path, "--dds", vendor, "--domain", std::to_string(domain.domain()), "--out", out_dir,
-                       "--startup-timeout", std::to_string(o.startup_timeout_s), "--heartbeat-period",
-                       std::to_string(o.heartbeat_period_s)});
+                       "--startup-timeout", exact(o.startup_timeout_s), "--heartbeat-period",
+                       exact(o.heartbeat_period_s)});
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
@@ -495,8 +508,8 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     c.vendor = vendor_of(o, true, 0);
     c.argv = {coordinator_exe};
     common(c.argv, c.vendor);
-    c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", std::to_string(o.loss_timeout_s)});
-    if (o.realtime) c.argv.insert(c.argv.end(), {"--realtime", "--speed", std::to_string(o.speed)});
+    c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", exact(o.loss_timeout_s)});
+    if (o.realtime) c.argv.insert(c.argv.end(), {"--realtime", "--speed", exact(o.speed)});
     children.push_back(std::move(c));
   }
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
@@ -507,7 +520,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     c.argv = {vehicle_exe, "--id", std::to_string(sc.vehicles[i].id)};
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
-    c.argv.insert(c.argv.end(), {"--coordinator-timeout", std::to_string(std::max(2.0, 4.0 * o.loss_timeout_s))});
+    c.argv.insert(c.argv.end(), {"--coordinator-timeout", exact(std::max(2.0, 4.0 * o.loss_timeout_s))});
     children.push_back(std::move(c));
   }
   for (Child& c : children) {
