@@ -57,7 +57,7 @@ bool from_wire(const m::GroupTargets& g, sim::VehicleId me, std::int64_t k, sim:
   in.beacons.clear();
   in.has_command = false;
   bool active = false;
-  for (const m::BeaconEmission& b : g.beacons) {  // ascending id (validated)
+  for (const m::BeaconEmission& b : g.beacons) {  // ascending id: VehicleNode::tick refuses any other order
     const sim::VehicleId v = vehicle_of(b.vehicle_id, "a beacon");
     if (b.tick != k)
       throw ProtocolError("the targets of tick " + std::to_string(g.header.tick) + " carry the beacon of vehicle " +
