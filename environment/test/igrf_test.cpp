@@ -32,10 +32,11 @@ TEST(IgrfReference, BritishGeologicalSurveyTestValues) {
   // "checked independently against igrf.f": geocentric colatitude, east longitude, radius (km),
   // decimal year → X (north), Y (east), Z (down), nT, printed to 0.01 nT. The 1900 and 1915 points
   // lie below the surface (r = 6300, 6350 km): they are evaluated with the bare synthesis.
-  // Tolerance 0.1 nT: nine points agree to ≤ 0.01 nT; the 2025.0 one is 0.08 nT off, whereas the
-  // igrf14syn values below agree with this code to 0.01 nT around it — we take BGS's 2025 value as
-  // rounded from a slightly different coefficient set and hold all ten to 0.1 nT (10× inside the
-  // 1 nT acceptance).
+  // Tolerance: one unit of the printed digit, 0.01 nT, for 1900–2020 (0.005 nT of rounding, and
+  // the rest for a different order of the same arithmetic). The 2025.0 point is held to 0.1 nT
+  // on its own: it is 0.08 nT off in X, whereas the IAGA igrf14syn values below agree with this
+  // code to 0.01 nT around it, so we take BGS's 2025 value as computed from a slightly different
+  // coefficient set (still 10× inside the 1 nT acceptance).
   struct Case {
     double year, colat_deg, lon_deg, r_km, x, y, z;
   };
@@ -50,9 +51,10 @@ TEST(IgrfReference, BritishGeologicalSurveyTestValues) {
   for (const Case& c : cases) {
     const IgrfField f = model().at(c.year);
     const SphericalField s = f.synthesize(c.r_km * 1e3, c.colat_deg * kDegToRad, c.lon_deg * kDegToRad);
-    EXPECT_NEAR(-s.b_theta_nT, c.x, 0.1) << c.year;
-    EXPECT_NEAR(s.b_phi_nT, c.y, 0.1) << c.year;
-    EXPECT_NEAR(-s.b_r_nT, c.z, 0.1) << c.year;
+    const double tol = c.year == 2025 ? 0.1 : 0.01;
+    EXPECT_NEAR(-s.b_theta_nT, c.x, tol) << c.year;
+    EXPECT_NEAR(s.b_phi_nT, c.y, tol) << c.year;
+    EXPECT_NEAR(-s.b_r_nT, c.z, tol) << c.year;
     worst = std::fmax(worst, std::fabs(-s.b_theta_nT - c.x));
     if (c.r_km >= 6400) {  // above the surface: the checked API gives the same
       const MagneticField m = f.geocentric((90.0 - c.colat_deg) * kDegToRad, c.lon_deg * kDegToRad, c.r_km * 1e3);

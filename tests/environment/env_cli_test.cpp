@@ -183,7 +183,8 @@ TEST(EnvCli, IgrfGeodeticAndGeocentric) {
   for (const char* key : {"north_nT", "east_nT", "down_nT", "total_nT", "horizontal_nT", "declination_deg", "inclination_deg"}) {
     EXPECT_TRUE(g.contains(key)) << key;
   }
-  // BGS pyIGRF test value (see environment/test/igrf_test.cpp): X 25587.26, Y −826.43, Z −7422.32.
+  // BGS pyIGRF test value (see environment/test/igrf_test.cpp): X 25587.26, Y −826.43, Z −7422.32;
+  // 0.1 nT as there (this point is 0.08 nT from BGS while the IAGA values around it agree to 0.01).
   EXPECT_NEAR(g["north_nT"].get<double>(), 25587.26, 0.1);
   EXPECT_NEAR(g["east_nT"].get<double>(), -826.43, 0.1);
   EXPECT_NEAR(g["down_nT"].get<double>(), -7422.32, 0.1);
