@@ -2,6 +2,7 @@
 // ERFA (eraMoon98) over a century, the phase.
 #include "environment/moon.hpp"
 
+#include <Eigen/Dense>
 #include <erfa.h>
 #include <gtest/gtest.h>
 
@@ -84,11 +85,26 @@ TEST(SeedMoon, PercentIlluminatedOn2020April3) {
   const double dlambda = (-0.11 * std::sin(u) + 0.11 * std::sin(two_u)) * kDegToRad;
   const double with_sin_u = 50.0 * (1.0 - std::cos(phase.phase_angle_rad + dlambda));
   EXPECT_GT(std::fabs(with_sin_u - 66.7277), 0.02);
-  // The exact fraction (1 + cos i)/2 from the Sun–Moon–Earth angle differs from the seed's
-  // approximation (which ignores the Moon's latitude and the Sun's parallax seen from the Moon).
-  EXPECT_NEAR(100.0 * phase.illuminated_fraction, 66.82, 0.01);
+  // The exact fraction (1 + cos i)/2, i the Sun–Moon–Earth angle, straight from ERFA's geometric
+  // Earth (eraEpv00) and Moon (eraMoon98) here. The precise path uses the apparent Sun (aberration
+  // ≈ 20.5″, light time): i moves by ≤ 25″ = 1.2e-4 rad, the fraction by ½ sin i · di ≤ 0.006
+  // points, so 0.01. The Almanac path is within its century-wide bound (0.33 points, below).
   const TimeScales ts = time_scales_from_utc(parse_iso8601("2020-04-03T00:00:00"));
-  EXPECT_NEAR(100.0 * moon_phase_precise(ts.jd_tt, ts.jd_tdb).illuminated_fraction, 66.76, 0.01);
+  double pvh[2][3];
+  double pvb[2][3];
+  eraEpv00(ts.jd_tdb.jd1, ts.jd_tdb.jd2, pvh, pvb);
+  double pvm[2][3];
+  eraMoon98(ts.jd_tt.jd1, ts.jd_tt.jd2, pvm);
+  const Eigen::Vector3d sun(-pvh[0][0], -pvh[0][1], -pvh[0][2]);  // geocentric, au
+  const Eigen::Vector3d moon(pvm[0][0], pvm[0][1], pvm[0][2]);
+  const double cos_i = (sun - moon).normalized().dot((-moon).normalized());
+  const double erfa_percent = 50.0 * (1.0 + cos_i);
+  EXPECT_NEAR(100.0 * moon_phase_precise(ts.jd_tt, ts.jd_tdb).illuminated_fraction, erfa_percent, 0.01);
+  EXPECT_NEAR(100.0 * phase.illuminated_fraction, erfa_percent, 0.33);
+  // And it is not the seed's approximation, which ignores the Moon's latitude and the Sun's
+  // parallax seen from the Moon (here 0.03 points apart).
+  EXPECT_GT(std::fabs(erfa_percent - phase.illuminated_percent_seed), 0.01);
+  RecordProperty("erfa_percent", std::to_string(erfa_percent));
 }
 
 // ---------------------------------------------------------------- Almanac vs ERFA over a century
