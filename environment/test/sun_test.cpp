@@ -153,12 +153,38 @@ TEST(SeedSun, AstronomyAnswersTallinnExample) {
   EXPECT_NEAR(s.ecliptic_longitude_rad * kRadToDeg, 50.939, 0.0005);
   // The thesis prints C ≈ 1.5208°; the formula gives 1.5206° (2e-4° apart, unexplained).
   EXPECT_NEAR(s.equation_of_center_rad * kRadToDeg, 1.5206, 0.00005);
-  // True values (the DESIGN.md erratum: alt ≈ 3.3°, az ≈ 300.8° from north). The method itself:
-  EXPECT_NEAR(s.altitude_rad * kRadToDeg, 3.33, 0.01);
-  EXPECT_NEAR(s.azimuth_rad * kRadToDeg, 300.62, 0.01);
-  EXPECT_NEAR(s.right_ascension_rad * kRadToDeg, 48.506, 0.0005);
-  EXPECT_NEAR(s.declination_rad * kRadToDeg, 17.991, 0.0005);
-  EXPECT_NEAR(s.transit_jd, 2457884.930, 0.0005);  // 10:19 UTC
+  // True values (the DESIGN.md erratum: alt ≈ 3.3°, az ≈ 300.8° from north). The method itself,
+  // evaluated here another way: α, δ by the exact ecliptic → equatorial rotation with the
+  // obliquity the A/D series stand for (23.4393°; the series reproduce it to ≤ 3e-4°), θ by the
+  // seed's Table 2 with the EAST longitude, and alt/az from the local east-north-up components of
+  // the direction. 1e-3° covers the series' 3e-4° carried through the spherical triangle.
+  {
+    const double d = jd.value() - 2451545.0;
+    const double m = (357.5291 + 0.98560028 * d) * kDegToRad;
+    const double c = (1.9148 * std::sin(m) + 0.0200 * std::sin(2 * m) + 0.0003 * std::sin(3 * m)) * kDegToRad;
+    const double lam = m + c + (102.9373 + 180.0) * kDegToRad;
+    const double eps = 23.4393 * kDegToRad;
+    const double ra = std::atan2(std::sin(lam) * std::cos(eps), std::cos(lam));
+    const double dec = std::asin(std::sin(lam) * std::sin(eps));
+    const double theta = (280.1470 + 360.9856235 * d) * kDegToRad + lon;
+    const double h = theta - ra;
+    const double east = -std::cos(dec) * std::sin(h);
+    const double north = std::sin(dec) * std::cos(lat) - std::cos(dec) * std::cos(h) * std::sin(lat);
+    const double up = std::sin(dec) * std::sin(lat) + std::cos(dec) * std::cos(h) * std::cos(lat);
+    const auto wrap_deg = [](double x) { return std::remainder(x, 360.0); };
+    EXPECT_NEAR(wrap_deg((s.right_ascension_rad - ra) * kRadToDeg), 0.0, 1e-3);
+    EXPECT_NEAR((s.declination_rad - dec) * kRadToDeg, 0.0, 1e-3);
+    EXPECT_NEAR(s.altitude_rad * kRadToDeg, std::asin(up) * kRadToDeg, 1e-3);
+    EXPECT_NEAR(wrap_deg(s.azimuth_rad * kRadToDeg - std::atan2(east, north) * kRadToDeg), 0.0, 1e-3);
+    EXPECT_NEAR(s.altitude_rad * kRadToDeg, 3.3, 0.1);    // and it is the erratum's Sun, low in the north-west
+    EXPECT_NEAR(s.azimuth_rad * kRadToDeg, 300.8, 0.35);  // (the method's 2000–2030 bound, test below)
+    // Transit by the seed's formula with the east longitude (l_w = −λ), M and λ☉ of this J.
+    const double nx = (d - 0.0009) + lon * kRadToDeg / 360.0;
+    const double transit = jd.value() + (std::round(nx) - nx) + 0.0053 * std::sin(m) - 0.0068 * std::sin(2 * lam);
+    EXPECT_NEAR(s.transit_jd, transit, 1e-9);
+    // Local mean noon is 12 h − λ/15° = 10:21.3 UTC; the equation of time moves transit by ≤ 17 min.
+    EXPECT_NEAR(s.transit_jd, 2457884.5 + (12.0 - lon * kRadToDeg / 15.0) / 24.0, 17.0 / 1440.0);
+  }
 
   // Where the printed α = 49.487°, δ = 18.243°, L = 230.4°, λ = 231.9°, θ = 115.56°,
   // H = 4h24m18s, J_transit = "2357886.06703" and az = 258.78° come from: the day after (the
@@ -175,11 +201,16 @@ TEST(SeedSun, AstronomyAnswersTallinnExample) {
   EXPECT_NEAR(w.azimuth_rad * kRadToDeg, 258.78, 0.01);
   // Its printed altitude 27.44° matches no combination we found: the same inputs give 27.745°.
   EXPECT_NEAR(w.altitude_rad * kRadToDeg, 27.745, 0.001);
-  // The precise model agrees with the erratum's true values.
+  // The precise model agrees with the erratum's true values (given to 0.1°), and with ERFA's own
+  // observed place (erfa_sun_observed, above) to its 0.01°.
   const SkyPosition p = sun_sky_position(time_scales_from_utc(CalendarDateTime{2017, 5, 11, 18, 0, 0.0}),
                                          Geodetic{lat, lon, 0.0}, SunModel::kPrecise);
-  EXPECT_NEAR(p.altitude_rad * kRadToDeg, 3.31, 0.01);
-  EXPECT_NEAR(p.azimuth_rad * kRadToDeg, 300.80, 0.01);
+  EXPECT_NEAR(p.altitude_rad * kRadToDeg, 3.3, 0.05);
+  EXPECT_NEAR(p.azimuth_rad * kRadToDeg, 300.8, 0.05);
+  const CalendarDateTime at{2017, 5, 11, 18, 0, 0.0};
+  const ErfaObserved ref = erfa_sun_observed(at, time_scales_from_utc(at), Geodetic{lat, lon, 0.0});
+  EXPECT_NEAR(p.altitude_rad * kRadToDeg, ref.altitude_rad * kRadToDeg, 0.01);
+  EXPECT_NEAR(p.azimuth_rad * kRadToDeg, ref.azimuth_rad * kRadToDeg, 0.01);
 }
 
 TEST(SunAccuracy, AstronomyAnswersAgainstPrecise2000To2030) {
