@@ -136,8 +136,9 @@ const VehicleCommand& command(const TickOutput& out, VehicleId id) {
 }
 
 // Convergence tolerance: after 400 ticks the errors have decayed by 0.9^400 ≈ 5e-19 (first-order
-// dynamics, or (1 − 1.5α)^k for converse); what is left is round-off of the slerp steps (~1e-15).
-constexpr double kConverged = 1e-9;
+// dynamics, or (1 − 1.5α)^k for converse); what is left is round-off of the slerp steps (~1e-15
+// rad per step, a few hundred steps): 1e-12 rad.
+constexpr double kConverged = 1e-12;
 
 TEST(GroupCoordinator, IndependentAllReachTheTarget) {
   const CoordinatorConfig config = config_for(Strategy::kIndependent);

@@ -44,7 +44,8 @@ TEST(Earth, SiteVectorMatchesErfaGd2gce) {
         double xyz[3];
         ASSERT_EQ(eraGd2gce(kWgs84.a_m, kWgs84.f, lon * kDegToRad, lat * kDegToRad, h, xyz), 0);
         const Eigen::Vector3d r = site_position_ecef_m({lat * kDegToRad, lon * kDegToRad, h}, kWgs84);
-        // Same closed form; rounding at |r| ≤ 4.2e7 m is ≤ 1e-8 m.
+        // Same closed form; each operation rounds by ≤ ε|r| ≈ 1e-8 m at |r| ≤ 4.2e7 m, and the two
+        // codes order a handful of them differently: 1e-7 m.
         EXPECT_NEAR((r - Eigen::Vector3d(xyz[0], xyz[1], xyz[2])).norm(), 0.0, 1e-7);
       }
     }

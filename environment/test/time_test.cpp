@@ -94,7 +94,8 @@ TEST(Time, CalendarDateRoundTripsAndAgreesWithErfaJd2cal) {
     EXPECT_EQ(c.year, iy);
     EXPECT_EQ(c.month, im);
     EXPECT_EQ(c.day, id);
-    // Seconds rounded to 1e-9 s by calendar_date; eraJd2cal's fd carries ~1e-11 d of rounding.
+    // Seconds rounded to 1e-9 s by calendar_date; eraJd2cal's fd carries ~1e-11 d (≈ 1e-6 s) of
+    // rounding: 2e-6 s.
     EXPECT_NEAR(seconds_of_day(c), fd * kSecondsPerDay, 2e-6);
     EXPECT_NEAR(seconds_between(julian_date(c), in), 0.0, 2e-6);
   }

@@ -66,8 +66,8 @@ TEST(FormationSummary, AVehicleFileThatEndsEarlyIsSummarisedWithoutIt) {
     EXPECT_TRUE(std::isnan(f.rows[r][a32])) << r;
     EXPECT_TRUE(std::isfinite(f.rows[r][a21])) << r;
     // The largest pairwise angle is over the vehicles still there: the angle 2-1, computed with the
-    // quaternions in the other order (equal to a few ulps of a few tens of degrees).
-    EXPECT_NEAR(f.rows[r][f.index("max_pairwise_angle_deg")], f.rows[r][a21], 1e-9) << r;
+    // quaternions in the other order (equal to a few ulps of a few tens of degrees, ~1e-14°: 1e-12°).
+    EXPECT_NEAR(f.rows[r][f.index("max_pairwise_angle_deg")], f.rows[r][a21], 1e-12) << r;
   }
   EXPECT_EQ(s["vehicles"]["3"]["pointing_error_final_deg"], read_csv(v3).rows.back()[read_csv(v3).index("pointing_error_deg")]);
   fs::remove_all(dir);

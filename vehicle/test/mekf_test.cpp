@@ -98,8 +98,9 @@ TEST(Mekf, ConvergesFromTheSeventyTwoDegreeStart) {
   RecordProperty("from72_error_after_5s_deg", test::sci(at_5s));
   RecordProperty("from72_rms_after_60s_deg", test::sci(rms_deg));
   RecordProperty("from72_filter_sigma_deg", test::sci(predicted_deg));
-  // The RMS error must agree with the filter's own σ within a factor 2 (consistency, not tuning:
-  // the constant R here is 15% above the true direction variance, so RMS ≲ σ is expected).
+  // The RMS error against the filter's own σ: at most 2σ (an overconfident filter fails), at least
+  // σ/4 (a filter four times too pessimistic is mis-tuned too). Asymmetric on purpose: the constant
+  // R here is 15% above the true direction variance, so RMS ≲ σ is expected, not RMS ≈ σ.
   EXPECT_LT(rms_deg, 2.0 * predicted_deg);
   EXPECT_GT(rms_deg, 0.25 * predicted_deg);
 }

@@ -67,9 +67,11 @@ ResetRun reset_run(bool compensate, double initial_error_deg) {
 
 TEST(WheelReset, ThrusterCompensationHoldsTheAttitude) {
   // With W^a M^c in the thruster trim the wheels' reaction torque is cancelled within each tick:
-  // starting on the target the attitude stays within round-off-level motion (< 1e-4°).
+  // starting on the target the attitude moves by round-off only: ~1e-16 rad per tick over 2000
+  // ticks, 2e-13 rad ≈ 1e-11°; 1e-10° (measured 4.5e-15°).
   const ResetRun with = reset_run(true, 0.0);
-  EXPECT_LT(with.max_error_deg, 1e-4);
+  EXPECT_LT(with.max_error_deg, 1e-10);
+  RecordProperty("max_error_deg_compensated", test::sci(with.max_error_deg));
   // 5 τ: 1500 rpm · e⁻⁵ ≈ 10 rpm (ZOH at 0.1 s makes it 0.1 % faster).
   EXPECT_NEAR(with.final_wheel_rpm, 1500.0 * std::pow(1.0 - 0.1 / 40.0, 2000), 1e-6);
   EXPECT_LT(with.max_thruster_nm, 0.5);  // within the thrusters' 0.5 N·m (Table 2)
