@@ -23,7 +23,7 @@ struct Drawn {
 };
 
 Drawn draw_well_posed(Rng& rng) {
-  for (;;) {
+  for (int draw = 0;; ++draw) {
     Drawn x;
     x.a = attitude_matrix(random_quaternion(rng));
     x.p.v1 = random_unit(rng);
@@ -32,7 +32,14 @@ Drawn draw_well_posed(Rng& rng) {
     x.p.w1 = x.a * x.p.v1;
     x.p.d = x.p.s.dot(x.a * x.p.v2);
     const FamdSolution f = famd(x.p);
-    if (f.status == FamdStatus::kOk && f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99) return x;
+    // The data come from A, so a solution exists: FAMD may not refuse it (only the conditioning
+    // picks which draws the callers use).
+    if (f.status != FamdStatus::kOk) ADD_FAILURE() << "consistent data refused (status " << static_cast<int>(f.status) << ")";
+    if (f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99) return x;
+    if (draw == 1000) {  // 1000 ill-conditioned draws in a row is a bug, not bad luck
+      ADD_FAILURE() << "no well-posed draw in 1000";
+      return x;
+    }
   }
 }
 
@@ -90,12 +97,15 @@ TEST(Famd, SpecialCaseW1EqualsV1) {
     p.v1 = v1;
     p.w1 = v1;
     FamdSolution f;
-    do {  // well posed as in draw_well_posed
+    int draws = 0;
+    do {  // well posed as in draw_well_posed; consistent data (from A) may not be refused
       p.v2 = random_unit(rng);
       p.s = random_unit(rng);
       p.d = p.s.dot(a * p.v2);
       f = famd(p);
-    } while (!(f.status == FamdStatus::kOk && f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99));
+      ASSERT_EQ(f.status, FamdStatus::kOk);
+      ASSERT_LT(++draws, 1000);
+    } while (!(f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99));
     Vec3 v3 = v1.unitOrthogonal();
     const int k = famd_select(f, v3, a * v3);
     // 1e-12: round-off times at most 1/B · 1/√(1−ρ²) ≈ 140 for these draws; see the first test.
@@ -123,12 +133,15 @@ TEST(Famd, SpecialCaseW1EqualsMinusV1) {
     p.v1 = v1;
     p.w1 = w1;
     FamdSolution f;
-    do {  // well posed as in draw_well_posed
+    int draws = 0;
+    do {  // well posed as in draw_well_posed; consistent data (from A) may not be refused
       p.v2 = random_unit(rng);
       p.s = random_unit(rng);
       p.d = p.s.dot(a * p.v2);
       f = famd(p);
-    } while (!(f.status == FamdStatus::kOk && f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99));
+      ASSERT_EQ(f.status, FamdStatus::kOk);
+      ASSERT_LT(++draws, 1000);
+    } while (!(f.conditioning >= 0.05 && std::abs(f.rho) <= 0.99));
     const Vec3 v3 = n.cross(v1);
     const int k = famd_select(f, v3, a * v3);
     EXPECT_LT((f.a[k] - a).norm(), 1e-12);  // as above

@@ -63,16 +63,18 @@ TEST(RelativeAttitude, FamdArgumentIsMinusOneForEveryTriangle) {
   Rng rng(31);
   double worst_rho = 0.0;
   double worst_branch_split = 0.0;
+  int literal_ok = 0;
+  int redraws = 0;
   for (int trial = 0; trial < 500; ++trial) {
     Formation f;
     TripleLos los;
     TripleSolution s;
-    do {  // a nearly collinear draw (kDegenerate) is drawn again
+    do {  // a nearly collinear draw (kDegenerate) is drawn again, a bounded number of times
       f = test::random_formation(3, rng);
       los = TripleLos{f.los_body(0, 1), f.los_body(0, 2), f.los_body(1, 0),
                       f.los_body(1, 2), f.los_body(2, 0), f.los_body(2, 1), 0.0};
       s = solve_three_vehicles(los);
-    } while (s.status == SetStatus::kDegenerate);
+    } while (s.status == SetStatus::kDegenerate && ++redraws < 50);
     ASSERT_EQ(s.status, SetStatus::kOk);
     worst_rho = std::max(worst_rho, std::abs(s.famd_rho + 1.0));
     // Literal eq. 79–81 on the same data: both branches are (nearly) the same attitude.
@@ -84,6 +86,7 @@ TEST(RelativeAttitude, FamdArgumentIsMinusOneForEveryTriangle) {
     p.d = std::clamp(los.u_c_d2.dot(los.u_c_d1), -1.0, 1.0);
     const FamdSolution lit = famd(p);
     if (lit.status == FamdStatus::kOk) {
+      ++literal_ok;
       worst_branch_split = std::max(worst_branch_split, angle_between(lit.q[0], lit.q[1]));
     } else {
       EXPECT_EQ(lit.status, FamdStatus::kNoSolution);  // round-off put ρ a hair below −1 − 1e-12
@@ -95,6 +98,10 @@ TEST(RelativeAttitude, FamdArgumentIsMinusOneForEveryTriangle) {
   // arccos(−1 + ε) ≈ π − √(2ε): round-off ε ~ 1e-13 splits the branches by up to ~1e-6 rad. That
   // is the √-sensitivity of the literal branches; the coplanar choice does not have it.
   EXPECT_LT(worst_branch_split, 1e-5);
+  // Random triangles are rarely near-collinear (the generator keeps every angle ≥ a few degrees),
+  // and ρ falls a hair below −1 for about half of them: neither may empty the checks above.
+  EXPECT_LT(redraws, 50);
+  EXPECT_GT(literal_ok, 100) << "the literal branches were compared on too few draws";
   std::printf("[ figure ] |rho + 1| worst %.2e; literal branch split on noise-free data worst %.2e rad\n", worst_rho,
               worst_branch_split);
 }
