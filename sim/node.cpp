@@ -531,6 +531,12 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   rep.has_inertial_attitude = m.active != AttitudeEstimator::kRelative && m.has_estimate;
   rep.q_body_eci = arr(m.has_estimate ? m.q_est : Quaternion::identity());
   rep.w_body_rad_s = arr(m.w_est);
+  // The processes refuse to publish a non-finite report (the wire rejects it); fail here, in the
+  // one place both paths share, so that the in-process run fails the same way.
+  for (double c : rep.q_body_eci)
+    if (!std::isfinite(c)) throw std::runtime_error("vehicle " + std::to_string(me) + ": attitude estimate not finite at tick " + std::to_string(k));
+  for (double c : rep.w_body_rad_s)
+    if (!std::isfinite(c)) throw std::runtime_error("vehicle " + std::to_string(me) + ": rate estimate not finite at tick " + std::to_string(k));
   if (m.readings.wheels.valid)
     for (int i = 0; i < m.wheels && static_cast<std::size_t>(i) < kMaxWheelsOnWire; ++i)
       rep.wheel_speed_rad_s.push_back(m.readings.wheels.speed_rad_s[i]);
