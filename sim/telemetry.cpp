@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -113,13 +114,24 @@ std::vector<double> CsvTable::column(const std::string& name) const {
   return out;
 }
 
+namespace {
+// A cell for an error message: at most 40 characters, other bytes than printable ASCII as '?'
+// (a binary file must not write raw bytes to the terminal).
+std::string printable(const std::string& cell) {
+  std::string out;
+  for (char c : cell.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return cell.size() > 40 ? out + "..." : out;
+}
+}  // namespace
+
 CsvTable read_csv(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw TelemetryError(path + ": is a directory, not a telemetry file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the telemetry file");
+  if (!in) throw TelemetryError(path + ": cannot open the telemetry file");
   CsvTable t;
   t.source = path;
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty telemetry file");
+  if (!std::getline(in, line)) throw TelemetryError(path + ": empty telemetry file");
   std::stringstream header(line);
   for (std::string c; std::getline(header, c, ',');) t.columns.push_back(c);
   std::size_t line_no = 1;
@@ -136,12 +148,12 @@ CsvTable read_csv(const std::string& path) {
       char* parsed_end = nullptr;
       const double v = std::strtod(cell.c_str(), &parsed_end);  // reads nan/inf too
       if (cell.empty() || parsed_end != cell.c_str() + cell.size())
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": not a number: '" + cell + "'");
+        throw TelemetryError(path + ":" + std::to_string(line_no) + ": not a number: '" + printable(cell) + "'");
       row.push_back(v);
       p = comma + 1;
     }
     if (row.size() != t.columns.size())
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + std::to_string(row.size()) +
+      throw TelemetryError(path + ":" + std::to_string(line_no) + ": " + std::to_string(row.size()) +
                                " values for " + std::to_string(t.columns.size()) + " columns");
     t.rows.push_back(std::move(row));
   }

@@ -58,6 +58,13 @@ struct CsvTable {
   std::string source;
 };
 
+// A telemetry file that cannot be read as one: missing, a directory, empty, not numbers, ragged.
+class TelemetryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws TelemetryError naming the file (and line).
 CsvTable read_csv(const std::string& path);
 
 }  // namespace formsim::sim

@@ -10,6 +10,7 @@
 
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
+#include "sim/telemetry.hpp"
 #include "sim/toml_reader.hpp"
 
 namespace formsim::app {
@@ -38,7 +39,14 @@ void summarize(const SummarizeOptions& o) {
   info.dds = o.dds;
   info.processes = o.processes;
   info.wall_s = o.wall_s;
-  const nlohmann::json s = sim::summarize(o.out, sc, info);
+  nlohmann::json s;
+  try {
+    s = sim::summarize(o.out, sc, info);
+  } catch (const sim::TelemetryError& e) {  // the telemetry is this command's input
+    throw std::invalid_argument(std::string("--out: ") + e.what());
+  } catch (const std::out_of_range& e) {  // a column the scenario needs is missing
+    throw std::invalid_argument(std::string("--out: ") + e.what());
+  }
   sim::write_summary(o.out, s);
   std::printf("%s: telemetry_sha256 %s\n", (std::filesystem::path(o.out) / "summary.json").string().c_str(),
               s["telemetry_sha256"].get<std::string>().c_str());

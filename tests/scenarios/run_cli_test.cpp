@@ -178,6 +178,30 @@ TEST(RunCli, MalformedScenariosAreRejectedNamingFileKeyAndProblem) {
   expect_rejected((work_dir() / "no-such-file.toml").string(), "no-such-file.toml: no such scenario file");
 }
 
+TEST(RunCli, SummarizeRejectsTelemetryThatIsNotTelemetry) {
+  // The telemetry is summarize's input: a missing, directory, binary or ragged file is bad input
+  // (exit 2) naming the file, and no raw bytes reach the terminal.
+  const fs::path out = work_dir() / "summarize-bad";
+  fs::remove_all(out);
+  fs::create_directories(out / "telemetry");
+  const std::string csv = (out / "telemetry" / "vehicle-1.csv").string();
+  const auto expect_bad = [&](const std::string& what) {
+    const Result r = run({"summarize", scenario("observer-qmethod"), "--out", out.string()});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    for (char c : r.err) EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << "raw byte in: " << r.err;
+  };
+  expect_bad("vehicle-1.csv: cannot open the telemetry file");
+  fs::create_directory(csv);
+  expect_bad("vehicle-1.csv: is a directory");
+  fs::remove(csv);
+  { std::ofstream(csv) << "t_s,tick\n0.1,\x01\x02\xff\n"; }
+  expect_bad("vehicle-1.csv:2: not a number: '??");
+  { std::ofstream(csv) << "t_s,tick\n0.1,1,2\n"; }
+  expect_bad("vehicle-1.csv:2: 3 values for 2 columns");
+}
+
 TEST(RunCli, MissingOptionsAreBadInput) {
   Result r = run({"run", scenario("observer-qmethod"), "--out", (work_dir() / "x").string()});
   EXPECT_EQ(r.status, 2);
