@@ -528,6 +528,9 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
   Scenario sc;
   sc.file = file;
   sc.name = root.string("name", std::filesystem::path(file).stem().string());
+  // The name is a folder (the default out/<name>) and part of the run id: one path component.
+  if (sc.name.empty() || sc.name == "." || sc.name == ".." || sc.name.find_first_of("/\\") != std::string::npos)
+    root.fail("name", "must be one folder name: not empty, '.', '..', and without '/' or '\\'");
   sc.description = root.string("description", "");
   sc.epoch_utc = read_utc(root, "epoch_utc", "2026-03-21T00:00:00Z");
   sc.duration_s = positive(root, "duration_s", 60.0);

@@ -150,6 +150,13 @@ TEST(Scenario, VehicleIdsAndCountsAreBounded) {
   EXPECT_EQ(error_of(many), "s.toml:1: vehicle: 257 [[vehicle]] tables; a scenario holds at most 256 (one telemetry file each)");
 }
 
+TEST(Scenario, NameIsOneFolderName) {
+  EXPECT_EQ(error_of("name = \"../../x\"\n[[vehicle]]\nid = 1\n"),
+            "s.toml:1: name: must be one folder name: not empty, '.', '..', and without '/' or '\\'");
+  EXPECT_NE(error_of("name = \"\"\n[[vehicle]]\nid = 1\n"), "");
+  EXPECT_EQ(error_of("name = \"pointing demo 2\"\n[[vehicle]]\nid = 1\n"), "");
+}
+
 TEST(Scenario, DurationIsABoundedWholeNumberOfSteps) {
   EXPECT_EQ(error_of("duration_s = 0.15\n[[vehicle]]\nid = 1\n"),
             "s.toml:1: duration_s: must be a whole number of step_s (0.15 s / 0.1 s = 1.5 steps)");
