@@ -88,6 +88,8 @@ TEST(Orbit, ElementsStateRoundTrip) {
   for (const ClassicalElements& el : element_sets()) {
     const OrbitState s = state_from_elements(el);
     const ClassicalElements back = elements_from_state(s);
+    // 1e-9: the acceptance bound of the issue. Not round-off: at e = 0.001 the periapsis direction
+    // (ω, ν) is ill-defined and at e = 0.99 a = p/(1 − e²) amplifies rounding ~100×.
     EXPECT_NEAR(back.a_m / el.a_m, 1.0, 1e-9);
     EXPECT_NEAR(back.e, el.e, 1e-9 * std::fmax(el.e, 1.0));
     EXPECT_NEAR(back.i_rad, el.i_rad, 1e-9);
@@ -234,7 +236,8 @@ TEST(Orbit, Rk4IsFourthOrder) {
   const double e2 = error_with(400);
   EXPECT_GT(e1 / e2, 14.0);
   EXPECT_LT(e1 / e2, 18.0);
-  // With 10 s steps (863 per orbit) one orbit closes to well under a metre.
+  // With 10 s steps (863 per orbit) one orbit closes to well under a metre: the h⁴ scaling just
+  // checked takes the 200-step error down by (200/863)⁴ ≈ 3e-3.
   EXPECT_LT(error_with(863), 0.1);
 }
 
@@ -249,7 +252,7 @@ TEST(Orbit, AdaptiveIntegratorMatchesKepler) {
     const OrbitState k = propagate_kepler(s, 10.0 * period);
     EXPECT_LT((r.state.r_eci_m - k.r_eci_m).norm(), 0.05);
     EXPECT_GT(r.accepted_steps, 100);
-    // Backwards gets back to the start.
+    // Backwards gets back to the start: the forward and backward errors add, 2 × 0.05 m.
     const AdaptiveResult back = propagate_adaptive(r.state, -10.0 * period, GravityModel{});
     EXPECT_LT((back.state.r_eci_m - s.r_eci_m).norm(), 0.1);
   }
@@ -287,12 +290,15 @@ TEST(Orbit, J2ConservesEnergyAndPolarMomentumAndRegressesTheNode) {
   const double hz0 = specific_angular_momentum_m2_s(s).z();
   const AdaptiveResult r = propagate_adaptive(s, 20.0 * period, j2);
   const double energy1 = 0.5 * r.state.v_eci_m_s.squaredNorm() + gravity_potential_m2_s2(r.state.r_eci_m, j2);
+  // The conservation bound of the issue (1e-10), with J2 too: energy and h_z are its integrals.
   EXPECT_LT(std::fabs(energy1 / energy0 - 1.0), 1e-10);
   EXPECT_LT(std::fabs(specific_angular_momentum_m2_s(r.state).z() / hz0 - 1.0), 1e-10);
   const double n = kTwoPi / period;
   const double p = el.a_m * (1 - el.e * el.e);
   const double rate = -1.5 * n * kEarthJ2 * std::pow(kEarthEquatorialRadiusM / p, 2) * std::cos(el.i_rad);
   const double drift = wrap_pi(elements_from_state(r.state).raan_rad - el.raan_rad);
+  // The secular rate is first order in J2 (1.1e-3): the J2² terms and the short-period RAAN
+  // oscillation at the end point leave a few 1e-3; 2 %.
   EXPECT_NEAR(drift / (rate * 20.0 * period), 1.0, 0.02);
   // RK4 with 10 s steps sees the same J2 drift.
   OrbitState x = s;

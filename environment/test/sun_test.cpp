@@ -344,7 +344,9 @@ TEST(SeedSun, EquationOfTimeAgainstErfa) {
   EXPECT_LT(worst, 4.0);
   EXPECT_GT(worst_printed, 10.0);
   RecordProperty("max_eot_error_s", std::to_string(worst));
-  // The seed's range, −14 … +16 minutes.
+  // The seed's range, −14 … +16 minutes: the published extremes are −14 min 12 s (about Feb 11)
+  // and +16 min 25 s (about Nov 3); 0.1 min holds the 4 s bound above plus the few seconds the
+  // extremes move from year to year.
   const double feb = equation_of_time_s(julian_date(CalendarDateTime{2021, 2, 11, 12, 0, 0.0}));
   const double nov = equation_of_time_s(julian_date(CalendarDateTime{2021, 11, 3, 12, 0, 0.0}));
   EXPECT_NEAR(feb / 60.0, -14.2, 0.1);

@@ -125,6 +125,7 @@ TEST(SeedTime, TerrestrialTimeOfTheSeedEpoch) {
   double tt1 = 0.0;
   double tt2 = 0.0;
   ASSERT_EQ(eraTaitt(t.jd_tai.jd1, t.jd_tai.jd2, &tt1, &tt2), 0);
+  // The same offset, split over two-part dates differently: 1e-6 s is the time-scale bound.
   EXPECT_NEAR(seconds_apart(t.jd_tt, tt1, tt2), 0.0, 1e-6);
 }
 

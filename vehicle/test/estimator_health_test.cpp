@@ -34,6 +34,7 @@ void check_against_eigen(std::uint64_t seed) {
     for (int i = 0; i < 2 * N; ++i) b(i % N, i / N) = rng.gaussian();
     Eigen::Matrix<double, N, 2> x = b;
     small_cholesky_solve<N, 2>(l, x);
+    // Backward-stable solve: residual ≈ ε·cond·|b| ≈ 1e-16 · 1e3 · 3, whatever the scale.
     ASSERT_LT((a * x - b).cwiseAbs().maxCoeff(), 1e-10);
   }
 }

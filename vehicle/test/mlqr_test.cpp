@@ -183,6 +183,7 @@ TEST(Mlqr, LargeManoeuvreWithThrusters) {
   // ~10° (step) — checked with a 1° margin for the motion during one tick — and the vehicle settles.
   const Quaternion target = compose(from_axis_angle(Vec3(1.0, 1.0, -0.5), 120.0 * kDeg), kPaperInit);
   const ManoeuvreResult r = fly(ActuatorMode::kThrusters, kPaperInit, Vec3::Zero(), target, 400.0);
+  // Settled: a tenth of the scenarios' settle threshold (0.1°) and the rate to match (0.01° in 10 s).
   EXPECT_LT(r.final_error_deg, 0.01);
   EXPECT_LT(r.final_rate_deg_s, 1e-3);
   EXPECT_LE(r.max_reference_error_deg, 11.0);

@@ -33,6 +33,7 @@ TEST(WheelReset, IdealWheelDecaysWithThePoleMinusOneFortieth) {
     w += (dt / i_w) * c.wheel_torque_nm;
   }
   const double rate = std::log(w[0] / w0[0]) / t_end;
+  // Exactly the discrete decay (1 − dt/τ) per step, to the round-off of 1000 products and a log.
   EXPECT_NEAR(rate, std::log(1.0 - dt / 40.0) / dt, 1e-12);
   EXPECT_NEAR(rate, -1.0 / 40.0, (dt / (2.0 * 40.0)) * (1.0 / 40.0) * 1.01);
   RecordProperty("measured_decay_rate_per_s", test::sci(rate));
@@ -72,7 +73,8 @@ TEST(WheelReset, ThrusterCompensationHoldsTheAttitude) {
   const ResetRun with = reset_run(true, 0.0);
   EXPECT_LT(with.max_error_deg, 1e-10);
   RecordProperty("max_error_deg_compensated", test::sci(with.max_error_deg));
-  // 5 τ: 1500 rpm · e⁻⁵ ≈ 10 rpm (ZOH at 0.1 s makes it 0.1 % faster).
+  // 5 τ: 1500 rpm · e⁻⁵ ≈ 10 rpm (ZOH at 0.1 s makes it 0.1 % faster); the discrete formula
+  // exactly, to the round-off of 2000 steps (≈ 1e-10 rpm): 1e-6 rpm.
   EXPECT_NEAR(with.final_wheel_rpm, 1500.0 * std::pow(1.0 - 0.1 / 40.0, 2000), 1e-6);
   EXPECT_LT(with.max_thruster_nm, 0.5);  // within the thrusters' 0.5 N·m (Table 2)
   // Without it the LQR alone fights 0.15 N·m per axis: error of order M/(J ω_n²) ≈ 5°.
