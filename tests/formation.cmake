@@ -61,6 +61,9 @@ formsim_formation_test(formation_start_order_random 120 order --order random --o
 # A vehicle killed mid-run: noticed within 1 s (coordinator's clock), decision in coordinator.csv,
 # the other two finish.
 formsim_formation_test(formation_vehicle_lost 120 vehicle-lost)
+# Alone: its 0.7 s loss timeout judges wall-clock silence, and a CPU-heavy neighbour (the docker
+# test) once starved a live vehicle for 0.51 s under the former 0.5 s.
+set_tests_properties(formation_vehicle_lost PROPERTIES RUN_SERIAL TRUE)
 # A vehicle that never starts: the coordinator fails after its start-up timeout naming it.
 formsim_formation_test(formation_vehicle_missing 90 vehicle-missing)
 # Forged samples of every kind and a duplicate vehicle process: rejected, counted, logged; same hash.

@@ -61,7 +61,7 @@ using formsim::process::to_ns;
 
 struct Config : formsim::process::ProcessOptions {
   double startup_timeout_s = 30.0;
-  double loss_timeout_s = 0.5;
+  double loss_timeout_s = 2.0;  // a false loss changes the telemetry: 20 heartbeats (docs/LOCKSTEP.md)
   double tick_timeout_s = 30.0;
   bool realtime = false;
   double speed = 1.0;

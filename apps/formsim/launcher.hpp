@@ -36,7 +36,7 @@ struct LauncherOptions {
   std::uint64_t order_seed = 1;    // for --order random
   double start_stagger_s = 0.0;    // pause between two process starts
   double startup_timeout_s = 30.0;
-  double loss_timeout_s = 0.5;
+  double loss_timeout_s = 2.0;  // as formsim-coordinator's default
   double heartbeat_period_s = 0.1;
   bool realtime = false;
   double speed = 1.0;

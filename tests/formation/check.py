@@ -96,8 +96,8 @@ def vehicle_lost(out, vid, kill_wall):
     if [l["vehicle"] for l in losses] != [vid]:
         fail(f"expected exactly one loss, of vehicle {vid}: {losses}")
     l = losses[0]
-    # The criterion (1 s of wall time) on the coordinator's own timestamps: loss timeout 0.5 s + the
-    # 10 ms check period + scheduling, so 0.49 s of margin.
+    # The criterion (1 s of wall time) on the coordinator's own timestamps: loss timeout 0.7 s (the
+    # test's; the default is 2 s) + the 10 ms check period + scheduling, so 0.29 s of margin.
     if not l["silent_s"] < 1.0:
         fail(f"noticed after {l['silent_s']} s of silence, not within 1 s")
     # The decision is a row of the coordinator's telemetry: the vehicle-lost bit (decision kind 0)

@@ -120,7 +120,7 @@ case "$case_name" in
     # must finish the manoeuvre; nobody else may be declared lost.
     out="$work/lost"
     timeout 120 "$formsim" run "$scen/formation-converse.toml" --out "$out" --no-plots --domain "$domain" --dds mixed \
-      --realtime --speed 40 --loss-timeout 0.5 >"$work/lost.out" 2>"$work/lost.err" &
+      --realtime --speed 40 --loss-timeout 0.7 >"$work/lost.out" 2>"$work/lost.err" &
     launcher=$!
     for _ in $(seq 600); do grep -q "started: " "$out/logs/coordinator.log" 2>/dev/null && break; sleep 0.05; done
     grep -q "started: " "$out/logs/coordinator.log" 2>/dev/null || die "the run did not start"
