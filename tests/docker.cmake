@@ -20,7 +20,10 @@ if(FORMSIM_DOCKER_TESTS)
     set_property(TEST docker_formation_mixed_vendors_matches_inprocess PROPERTY
       ENVIRONMENT "FORMSIM_DOCKER_OUT=${PROJECT_BINARY_DIR}/tests/docker-out")
     set_tests_properties(docker_formation_mixed_vendors_matches_inprocess PROPERTIES
-      LABELS "docker;multiprocess" TIMEOUT 1200 RESOURCE_LOCK docker)
+      LABELS "docker;multiprocess" TIMEOUT 1200 RESOURCE_LOCK docker
+      # Alone: while it imports images and starts containers, formation runs beside it on the host
+      # have seen their DDS traffic stall for 0.5-2 s (false losses in two real-time tests).
+      RUN_SERIAL TRUE)
   else()
     message(STATUS "formsim: no Docker engine answering: the docker formation test is not registered")
   endif()

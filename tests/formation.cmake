@@ -68,6 +68,7 @@ set_tests_properties(formation_vehicle_lost PROPERTIES RUN_SERIAL TRUE)
 formsim_formation_test(formation_vehicle_missing 90 vehicle-missing)
 # Forged samples of every kind and a duplicate vehicle process: rejected, counted, logged; same hash.
 formsim_formation_test(formation_bad_samples_rejected 150 bad-samples)
+set_tests_properties(formation_bad_samples_rejected PROPERTIES RUN_SERIAL TRUE)  # real time + hash: as the loss test
 # Ctrl-C stops every process.
 formsim_formation_test(formation_launcher_interrupt 90 interrupt)
 # The README's main command, verbatim.
