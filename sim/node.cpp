@@ -20,6 +20,19 @@ using vehicle::WheelVector;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using environment::kRadToDeg;
 
+// The telemetry file of a node: opened once, before its first tick; closed by finish().
+void open_telemetry_once(std::unique_ptr<CsvWriter>& csv, std::int64_t next_tick, const std::string& path,
+                         std::vector<std::string> columns, const std::string& who) {
+  if (csv || next_tick != 0) throw std::logic_error(who + ": telemetry opened twice or after the first tick");
+  csv = std::make_unique<CsvWriter>(path, std::move(columns));
+}
+void close_telemetry(std::unique_ptr<CsvWriter>& csv) {
+  if (csv) {
+    csv->close();
+    csv.reset();
+  }
+}
+
 std::array<double, 4> arr(const Quaternion& q) { return {q[0], q[1], q[2], q[3]}; }
 std::array<double, 3> arr(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Quaternion quat(const std::array<double, 4>& a) { return Quaternion(a[0], a[1], a[2], a[3]); }
@@ -385,9 +398,8 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
 
 VehicleNode::VehicleNode(const Scenario& scenario, VehicleId id, const std::string& telemetry_csv)
     : impl_(std::make_unique<Impl>(scenario, scenario.vehicle(id))) {
-  std::vector<std::string> columns = telemetry_columns(impl_->spec);
-  impl_->row.reserve(columns.size());
-  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, std::move(columns));
+  impl_->row.reserve(telemetry_columns(impl_->spec).size());
+  if (!telemetry_csv.empty()) open_telemetry(telemetry_csv);
 }
 VehicleNode::~VehicleNode() = default;
 VehicleNode::VehicleNode(VehicleNode&&) noexcept = default;
@@ -402,17 +414,11 @@ BeaconEmission VehicleNode::initial_beacon() const {
 }
 
 void VehicleNode::open_telemetry(const std::string& telemetry_csv) {
-  if (impl_->csv || impl_->next != 0)
-    throw std::logic_error("vehicle " + std::to_string(impl_->spec.id) + ": telemetry opened twice or after the first tick");
-  impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, telemetry_columns(impl_->spec));
+  open_telemetry_once(impl_->csv, impl_->next, telemetry_csv, telemetry_columns(impl_->spec),
+                      "vehicle " + std::to_string(impl_->spec.id));
 }
 
-void VehicleNode::finish() {
-  if (impl_->csv) {
-    impl_->csv->close();
-    impl_->csv.reset();
-  }
-}
+void VehicleNode::finish() { close_telemetry(impl_->csv); }
 
 VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) {
   Impl& m = *impl_;
@@ -650,23 +656,17 @@ std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) 
 CoordinatorNode::CoordinatorNode(const Scenario& scenario, const std::string& telemetry_csv) {
   if (!scenario.coordinator) throw std::invalid_argument("scenario '" + scenario.name + "' has no [coordinator]");
   impl_ = std::make_unique<Impl>(scenario);
-  if (!telemetry_csv.empty()) impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, impl_->columns);
+  if (!telemetry_csv.empty()) open_telemetry(telemetry_csv);
 }
 CoordinatorNode::~CoordinatorNode() = default;
 CoordinatorNode::CoordinatorNode(CoordinatorNode&&) noexcept = default;
 CoordinatorNode& CoordinatorNode::operator=(CoordinatorNode&&) noexcept = default;
 
 void CoordinatorNode::open_telemetry(const std::string& telemetry_csv) {
-  if (impl_->csv || impl_->next != 0) throw std::logic_error("coordinator: telemetry opened twice or after the first tick");
-  impl_->csv = std::make_unique<CsvWriter>(telemetry_csv, impl_->columns);
+  open_telemetry_once(impl_->csv, impl_->next, telemetry_csv, impl_->columns, "coordinator");
 }
 
-void CoordinatorNode::finish() {
-  if (impl_->csv) {
-    impl_->csv->close();
-    impl_->csv.reset();
-  }
-}
+void CoordinatorNode::finish() { close_telemetry(impl_->csv); }
 
 CoordinatorTickOutput CoordinatorNode::tick(std::int64_t k, const CoordinatorTickInput& in) {
   Impl& m = *impl_;

@@ -125,16 +125,14 @@ class CoordinatorProcess {
   }
 
   int run() {
-    try {
-      start();
-      loop();
-      finish();
-      return 0;
-    } catch (const Failure& f) {
-      return fail(f);
-    } catch (const std::exception& e) {  // a bug or a library error: still end the run for everyone
-      return fail(Failure{kExitFailed, std::string("internal error: ") + e.what()});
-    }
+    return formsim::process::run_guarded(
+        [this] {
+          start();
+          loop();
+          finish();
+          return 0;
+        },
+        [this](const Failure& f) { return fail(f); });
   }
 
  private:

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <exception>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,20 @@ struct Failure {
   int code;
   std::string message;
 };
+
+// Runs the process's start/loop/finish `body` (returns its exit code); a Failure it throws, or any
+// other exception (a bug or a library error: reported as "internal error", kExitFailed), goes to
+// `fail`, which tells the other processes and returns the exit code.
+template <class Body, class Fail>
+int run_guarded(Body&& body, Fail&& fail) {
+  try {
+    return body();
+  } catch (const Failure& f) {
+    return fail(f);
+  } catch (const std::exception& e) {
+    return fail(Failure{kExitFailed, std::string("internal error: ") + e.what()});
+  }
+}
 
 // Options of every process of a formation run (the same --scenario, --domain, --seed everywhere).
 struct ProcessOptions {
