@@ -93,16 +93,14 @@ class VehicleProcess {
   }
 
   int run() {
-    try {
-      start();
-      loop();
-      finish();
-      return 0;
-    } catch (const Failure& f) {
-      return fail(f);
-    } catch (const std::exception& e) {  // a bug or a library error: still say FAILED to the others
-      return fail(Failure{kExitFailed, std::string("internal error: ") + e.what()});
-    }
+    return formsim::process::run_guarded(
+        [this] {
+          start();
+          loop();
+          finish();
+          return 0;
+        },
+        [this](const Failure& f) { return fail(f); });
   }
 
  private:
@@ -115,7 +113,18 @@ class VehicleProcess {
     // process it duplicates (its reason is on stderr).
     if (f.code != kExitDuplicate) write_stats(f.message);
     heartbeat_->stop();
+    if (f.code == kExitDuplicate) tell_the_run_before_leaving();
     return f.code;
+  }
+  // A duplicate learns it is one from the run's START (transient-local), possibly before the run's
+  // processes have matched its status writer: without waiting it could leave unseen, and the run
+  // would never count its claim (duplicate_id). So: until every process of the roster reads our
+  // status (≤ 2 s), then until they acknowledged it (≤ 1 s).
+  void tell_the_run_before_leaving() {
+    const auto until = Clock::now() + std::chrono::seconds(2);
+    while (static_cast<std::size_t>(presence_.writer().matched_readers()) < refusing_roster_size_ && Clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    presence_.writer().wait_for_acknowledgments(std::chrono::seconds(1));
   }
   m::ParticipantOptions options() const {
     m::ParticipantOptions o;
@@ -209,10 +218,12 @@ class VehicleProcess {
     for (const m::RosterEntry& e : rc.roster)
       if (e.participant_id == my_id_) mine = &e;
     if (mine == nullptr) throw Failure{kExitFailed, "run '" + rc.run_id.str() + "' started without " + my_id_.str()};
-    if (mine->instance_nonce != presence_.instance_nonce())
+    if (mine->instance_nonce != presence_.instance_nonce()) {
+      refusing_roster_size_ = rc.roster.size() + 1;  // + this process's own status reader
       throw Failure{kExitDuplicate, my_id_.str() + " is already in run '" + rc.run_id.str() + "' as process " +
                                         std::to_string(mine->process_id) + " (" + mine->vendor.str() +
                                         "): this process is a duplicate; stop it or give it another --id"};
+    }
     run_control_ = rc;
     coordinator_nonce_ = rc.header.instance_nonce;
     admitted_ = true;
@@ -403,6 +414,7 @@ class VehicleProcess {
   std::vector<m::GroupTargets> scratch_;
   std::vector<m::RunControl> control_scratch_;
   std::uint64_t duplicate_ticks_ = 0;
+  std::size_t refusing_roster_size_ = 0;  // status readers to wait for when refused as a duplicate
   Clock::time_point last_housekeeping_{};
   std::int64_t ticks_ = 0;
   double loop_wall_s_ = 0.0;
