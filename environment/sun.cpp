@@ -245,8 +245,10 @@ SunriseSunset sunrise_sunset(const CalendarDateTime& date, const Geodetic& site,
   midnight.minute = 0;
   midnight.second = 0.0;
   // The site's mean solar day: local mean midnight is UTC midnight − λ/15° h (at λ = 180° the UTC
-  // day would hold the sunset of one local day and the sunrise of the next).
-  const TimeScales t0 = advance(time_scales_from_utc(midnight, dut1_s), -site.longitude_rad / (2.0 * kPi) * kSecondsPerDay);
+  // day would hold the sunset of one local day and the sunrise of the next). λ is taken in
+  // [−180°, 180°] (360° is 0°, not the previous day; ±180° stay the two sides of the date line).
+  const double lon_rad = std::remainder(site.longitude_rad, 2.0 * kPi);
+  const TimeScales t0 = advance(time_scales_from_utc(midnight, dut1_s), -lon_rad / (2.0 * kPi) * kSecondsPerDay);
   const auto altitude = [&](double seconds) {
     return sun_sky_position(advance(t0, seconds), site, SunModel::kPrecise).altitude_rad;
   };

@@ -114,7 +114,7 @@ struct SunriseSunset {
   double transit_altitude_rad = 0.0;
 };
 // Times (as UTC Julian dates) within the site's local mean solar day of `date` — from local mean
-// midnight, UTC midnight − λ/15° h, for 24 h — when the precise Sun's geometric centre is at
+// midnight, UTC midnight − λ/15° h with λ in [−180°, 180°] (λ + 360° is the same day), for 24 h — when the precise Sun's geometric centre is at
 // `altitude_rad` (default −0.833°: 34′ of refraction plus 16′ semidiameter, the almanac
 // convention). Found by bracketing on a 10-minute grid and bisecting to < 0.1 s.
 SunriseSunset sunrise_sunset(const CalendarDateTime& date, const Geodetic& site,

@@ -3,18 +3,77 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace formsim::sim {
 
+std::string cut_for_message(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+std::optional<TomlBoundsProblem> toml_bounds_problem(std::string_view text, const TomlLimits& limits) {
+  if (text.size() > limits.max_bytes)
+    return TomlBoundsProblem{0, std::to_string(text.size()) + " bytes; at most " + std::to_string(limits.max_bytes)};
+  // A lexical pass: skips strings and comments, and counts the dots of one key or header (reset at
+  // '=', ',', '{', '}' and line ends). A dot between two digits is a number's (1.5, 00:00:00.5).
+  enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } in = In::kCode;
+  int line = 1;
+  int dots = 0;
+  const std::size_t n = text.size();
+  const auto at = [&](std::size_t i) { return i < n ? text[i] : '\0'; };
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;  // (unterminated: toml++ says so)
+      if (in == In::kCode) dots = 0;
+      continue;
+    }
+    switch (in) {
+      case In::kComment: break;
+      case In::kBasic:
+        if (c == '\\') ++i;  // (a basic string cannot hold a line end)
+        else if (c == '"') in = In::kCode;
+        break;
+      case In::kLiteral:
+        if (c == '\'') in = In::kCode;
+        break;
+      case In::kMultiBasic:
+        if (c == '\\') line += at(++i) == '\n' ? 1 : 0;
+        else if (c == '"' && at(i + 1) == '"' && at(i + 2) == '"') in = In::kCode, i += 2;
+        break;
+      case In::kMultiLiteral:
+        if (c == '\'' && at(i + 1) == '\'' && at(i + 2) == '\'') in = In::kCode, i += 2;
+        break;
+      case In::kCode:
+        if (c == '#') in = In::kComment;
+        else if (c == '"') in = at(i + 1) == '"' && at(i + 2) == '"' ? (i += 2, In::kMultiBasic) : In::kBasic;
+        else if (c == '\'') in = at(i + 1) == '\'' && at(i + 2) == '\'' ? (i += 2, In::kMultiLiteral) : In::kLiteral;
+        else if (c == '=' || c == ',' || c == '{' || c == '}') dots = 0;
+        else if (c == '.' && !(i > 0 && digit(text[i - 1]) && digit(at(i + 1))) && ++dots >= limits.max_key_parts)
+          return TomlBoundsProblem{line, "a dotted key or table header of more than " +
+                                             std::to_string(limits.max_key_parts) + " parts"};
+        break;
+    }
+  }
+  return std::nullopt;
+}
+
 namespace {
 std::string format_error(const std::string& file, int line, const std::string& key, const std::string& problem) {
   std::ostringstream s;
-  s << file;
+  s << cut_for_message(file, 256);
   if (line > 0) s << ':' << line;
   s << ": ";
-  if (!key.empty()) s << key << ": ";
-  s << problem;
+  if (!key.empty()) s << cut_for_message(key) << ": ";
+  s << cut_for_message(problem, 400);
   return s.str();
 }
 
@@ -217,18 +276,21 @@ TomlDocument::~TomlDocument() = default;
 TomlDocument::TomlDocument(TomlDocument&&) noexcept = default;
 TomlDocument& TomlDocument::operator=(TomlDocument&&) noexcept = default;
 
-TomlDocument TomlDocument::from_file(const std::string& path) {
-  try {
-    return TomlDocument(std::make_unique<toml::table>(toml::parse_file(path)), path);
-  } catch (const toml::parse_error& e) {
-    const std::string what(e.description());
-    if (e.source().begin.line == 0 || what.find("File could not be opened") != std::string::npos)
-      throw ScenarioError(path, 0, "", "cannot read the file (" + what + ")");
-    throw ScenarioError(path, static_cast<int>(e.source().begin.line), "", "TOML syntax error: " + what);
-  }
+TomlDocument TomlDocument::from_file(const std::string& path, const TomlLimits& limits) {
+  // The size is checked before the file is read, the rest on the text before it is parsed.
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw ScenarioError(path, 0, "", "cannot read the file (" + ec.message() + ")");
+  if (size > limits.max_bytes)
+    throw ScenarioError(path, 0, "", "too large: " + std::to_string(size) + " bytes; at most " + std::to_string(limits.max_bytes));
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw ScenarioError(path, 0, "", "cannot read the file");
+  return from_string(text, path, limits);
 }
 
-TomlDocument TomlDocument::from_string(const std::string& text, const std::string& name) {
+TomlDocument TomlDocument::from_string(const std::string& text, const std::string& name, const TomlLimits& limits) {
+  if (const auto p = toml_bounds_problem(text, limits)) throw ScenarioError(name, p->line, "", "too large or too deep: " + p->problem);
   try {
     return TomlDocument(std::make_unique<toml::table>(toml::parse(text, name)), name);
   } catch (const toml::parse_error& e) {

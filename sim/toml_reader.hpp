@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace toml {
@@ -20,7 +21,24 @@ class node;
 
 namespace formsim::sim {
 
-// "<file>:<line>: <key>: <problem>"
+// At most `max_bytes` of `text`, cut on a UTF-8 boundary, with "... (N bytes)" when cut: what an error
+// message may echo of a user's key or value (a 5 MB key must not become a 5 MB error line).
+std::string cut_for_message(std::string_view text, std::size_t max_bytes = 80);
+
+// Bounds checked on a TOML text before it is parsed. toml++ recurses once per part of a dotted key or
+// table header when it builds and destroys the tables: a 100 000-part header overflowed the stack.
+struct TomlLimits {
+  std::size_t max_bytes = 1u << 20;  // 1 MiB: the largest shipped scenario is under 16 KB
+  int max_key_parts = 16;            // parts of one dotted key or header ([a.b.c] has 3)
+};
+// Empty when `text` is within `limits`, else {line, problem}.
+struct TomlBoundsProblem {
+  int line;
+  std::string problem;
+};
+std::optional<TomlBoundsProblem> toml_bounds_problem(std::string_view text, const TomlLimits& limits);
+
+// "<file>:<line>: <key>: <problem>" (key and problem cut to a readable length)
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(const std::string& file, int line, const std::string& key, const std::string& problem);
@@ -82,11 +100,12 @@ class TableReader {
   std::shared_ptr<std::set<std::string>> used_;
 };
 
-// Owns the parsed file. Parse errors become ScenarioError with the parser's line.
+// Owns the parsed file. Parse errors, and texts beyond TomlLimits (checked before parsing), become
+// ScenarioError with the line.
 class TomlDocument {
  public:
-  static TomlDocument from_file(const std::string& path);
-  static TomlDocument from_string(const std::string& text, const std::string& name);
+  static TomlDocument from_file(const std::string& path, const TomlLimits& limits = {});
+  static TomlDocument from_string(const std::string& text, const std::string& name, const TomlLimits& limits = {});
   ~TomlDocument();
   TomlDocument(TomlDocument&&) noexcept;
   TomlDocument& operator=(TomlDocument&&) noexcept;

@@ -40,3 +40,12 @@ message(STATUS "formsim: ldd layer test covers ${_n} model unit test executables
 add_test(NAME layers_model_tests_load_no_dds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_no_dds.sh ${CMAKE_CURRENT_BINARY_DIR}/layers/model_tests.txt)
 set_tests_properties(layers_model_tests_load_no_dds PROPERTIES LABELS "layers" TIMEOUT 60)
+
+# Include direction (tests/layers/check_includes.py): no file includes a header of a layer above its
+# own, even header-only, and no model layer includes a DDS, CLI11 or (below sim/) TOML/JSON header.
+# The self-test plants violations in a scratch tree and expects each to be reported.
+add_test(NAME layers_include_direction
+         COMMAND ${FORMSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_include_direction_self_test
+         COMMAND ${FORMSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py --self-test)
+set_tests_properties(layers_include_direction layers_include_direction_self_test PROPERTIES LABELS "layers" TIMEOUT 60)

@@ -497,7 +497,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {
     a.insert(a.end(), {"--scenario", scenario_path, "--dds", vendor, "--domain", std::to_string(domain.domain()), "--out", out_dir,
                        "--startup-timeout", exact(o.startup_timeout_s), "--heartbeat-period",
-                       exact(o.heartbeat_period_s)});
+                       exact(o.heartbeat_period_s), "--max-telemetry-gb", exact(o.max_telemetry_gb)});
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };

@@ -41,6 +41,7 @@ struct LauncherOptions {
   bool realtime = false;
   double speed = 1.0;
   bool quiet = false;
+  double max_telemetry_gb = 2.0;  // passed to every child (set from formsim run --max-telemetry-gb)
 };
 
 // Registers --dds, --domain, --dds-config, --order, ... on the `run` subcommand.

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "apps/formsim/launcher.hpp"
+#include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
@@ -40,6 +41,7 @@ struct RunOptions {
   bool inprocess = false;
   long long seed = -1;  // -1: the scenario's
   int monte_carlo = 0;
+  double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
   bool no_plots = false;
   std::string python;       // empty: from plot_run.python next to the executable, else python3
   std::string plot_script;  // empty: plot_run.py next to the executable
@@ -149,6 +151,11 @@ void run(RunOptions o) {
     throw std::invalid_argument(o.scenario + " has no [coordinator]: run it with --inprocess (one process), or add a "
                                 "[coordinator] table to run it as a formation, one process per vehicle over DDS");
   if (o.out.empty() && o.inprocess) throw std::invalid_argument("--out: required with --inprocess");
+  try {
+    sim::check_telemetry_budget(sc, o.monte_carlo > 0 ? static_cast<std::uint64_t>(o.monte_carlo) : 1, o.max_telemetry_gb);
+  } catch (const sim::ScenarioError& e) {
+    throw std::invalid_argument(e.what());
+  }
   if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
   const bool tty = isatty(STDERR_FILENO) == 1;
   std::error_code ec;
@@ -157,6 +164,7 @@ void run(RunOptions o) {
 
   if (!o.inprocess) {  // one process per vehicle plus the coordinator, over DDS
     if (o.monte_carlo > 0) throw std::invalid_argument("--monte-carlo: needs --inprocess");
+    o.launcher.max_telemetry_gb = o.max_telemetry_gb;
     const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, tty);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
@@ -201,6 +209,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Override the scenario's seed")->check(CLI::Range(0LL, 9223372036854775807LL));
   cmd->add_option("--monte-carlo", o->monte_carlo, "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean and spread")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
+                  "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_run.py");
   cmd->add_option("--python", o->python, "Python interpreter with matplotlib for the plots (default: the one found at build time)");
   cmd->add_option("--plot-script", o->plot_script, "Plot script (default: plot_run.py next to this executable)");

@@ -7,6 +7,7 @@
 #include "formsim/version.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/types.hpp"
+#include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/toml_reader.hpp"
 
@@ -31,6 +32,9 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
       ->check(CLI::Range(0LL, 9223372036854775807LL));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
       ->check(CLI::Range(0.001, 10.0))->capture_default_str();
+  app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
+                 "Refuse a run whose telemetry (all processes) could exceed this many GB (an upper bound)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {
@@ -53,6 +57,12 @@ std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::str
     return std::nullopt;
   }
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
+  try {
+    sim::check_telemetry_budget(sc, 1, o.max_telemetry_gb);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
   if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
   if (sc.vehicles.size() > messaging::kMaxFormationVehicles) {
     std::cerr << program << ": " << o.scenario << " has " << sc.vehicles.size()

@@ -49,10 +49,11 @@ struct ProcessOptions {
   std::string out;
   long long seed = -1;
   double heartbeat_period_s = 0.1;
+  double max_telemetry_gb = 2.0;  // sim::kDefaultMaxTelemetryGb (sim/output_budget.hpp)
 };
 
 // Adds --version, --config, --scenario, --dds, --domain, --dds-config, --out (outputs_help says what
-// the process writes there), --seed and --heartbeat-period to `app`.
+// the process writes there), --seed, --heartbeat-period and --max-telemetry-gb to `app`.
 void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help);
 
 // Parses the command line. Returns the exit code when parsing ends the command: 0 after --help or
@@ -60,7 +61,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
 
 // Loads o.scenario, applies --seed, defaults --out to out/<scenario name> and checks the vehicle
-// count against what a distributed run carries. On error prints "<program>: <what>" on stderr and
+// count against what a distributed run carries and the run's telemetry against --max-telemetry-gb. On error prints "<program>: <what>" on stderr and
 // returns nullopt (the caller exits kExitBadInput).
 std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::string& program);
 

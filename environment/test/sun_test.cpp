@@ -407,6 +407,22 @@ TEST(Sun, SunriseSunsetOfTheLocalDayAtAnyLongitude) {
   }
 }
 
+// GIVEN east longitudes past 180° (the CLI takes up to 360°) WHEN the day is found THEN it is the day
+// of the same meridian taken in [−180°, 180°]: 360° is Greenwich's day, not the one before (the
+// midnight offset λ/15° h must not reach a whole day).
+TEST(Sun, SunriseSunsetOfALongitudePast180IsThatOfTheSameMeridian) {
+  for (double lon_deg : {0.0, 10.0, 100.0, 179.0}) {
+    const CalendarDateTime day{2022, 6, 21, 0, 0, 0.0};
+    const SunriseSunset a = sunrise_sunset(day, Geodetic{60.0 * kDegToRad, lon_deg * kDegToRad, 0.0});
+    const SunriseSunset b = sunrise_sunset(day, Geodetic{60.0 * kDegToRad, (lon_deg + 360.0) * kDegToRad, 0.0});
+    ASSERT_TRUE(a.sunrise_jd_utc && b.sunrise_jd_utc) << lon_deg;
+    // The site's position from 360° + λ differs from λ's by the rounding of cos/sin (1e-16 rad):
+    // a millisecond is far below the 0.1 s bisection; a day's slip is 86 400 s.
+    EXPECT_NEAR(*b.sunrise_jd_utc, *a.sunrise_jd_utc, 1e-3 / 86400.0) << lon_deg;
+    EXPECT_NEAR(b.transit_jd_utc, a.transit_jd_utc, 1e-3 / 86400.0) << lon_deg;
+  }
+}
+
 TEST(Sun, MidnightSunHasNoSunset) {
   const Geodetic tromso{69.65 * kDegToRad, 18.96 * kDegToRad, 0.0};
   const SunriseSunset s = sunrise_sunset(CalendarDateTime{2021, 6, 21, 0, 0, 0.0}, tromso);

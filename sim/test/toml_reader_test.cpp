@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 namespace formsim::sim {
 namespace {
 
@@ -10,6 +12,16 @@ std::string error_of(const std::string& text, void (*read)(const TableReader&)) 
   try {
     TomlDocument doc = TomlDocument::from_string(text, "test.toml");
     read(doc.root());
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
   } catch (const ScenarioError& e) {
     return e.what();
   }
@@ -69,6 +81,48 @@ TEST(TomlReader, MissingFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("no-such-dir/none.toml"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("cannot read"), std::string::npos) << e.what();
   }
+}
+
+// GIVEN keys and headers of 100 000 dotted parts (toml++ recursed once per part: a segfault) WHEN read
+// THEN a one-line error at line 1, before toml++ sees the text.
+TEST(TomlReader, DeepDottedKeysAreRefusedBeforeParsing) {
+  std::string parts = "a";
+  for (int i = 0; i < 100000; ++i) parts += ".a";
+  for (const std::string& text : {parts + " = 1\n", "[" + parts + "]\n", "[[" + parts + "]]\n", "x = {" + parts + " = 1}\n"}) {
+    const std::string msg = error_of([&] { TomlDocument::from_string(text, "deep.toml"); });
+    EXPECT_EQ(msg, "deep.toml:1: too large or too deep: a dotted key or table header of more than 16 parts");
+  }
+}
+
+// GIVEN dots in numbers, dates, strings and comments, and a 16-part header WHEN bounded THEN accepted.
+TEST(TomlReader, DotsOutsideKeysDoNotCount) {
+  const std::string text =
+      "x = [1.5, 2.25, 3.0e-3]\nt = 1979-05-27T07:32:00.999Z\ns = \"a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q.r\"\n"
+      "m = \"\"\"\n.........................\n\"\"\"\nl = '.................'\n# ....................\n"
+      "[a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p]\nq = 1\n";
+  EXPECT_FALSE(toml_bounds_problem(text, TomlLimits{}).has_value());
+  EXPECT_NO_THROW(TomlDocument::from_string(text, "dots.toml"));
+  const auto p = toml_bounds_problem(text + "[a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q]\n", TomlLimits{});
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->line, 11);
+}
+
+TEST(TomlReader, TextsOverTheSizeLimitAreRefused) {
+  const std::string text = "# " + std::string(2u << 20, 'x') + "\n";
+  EXPECT_EQ(error_of([&] { TomlDocument::from_string(text, "big.toml"); }),
+            "big.toml: too large or too deep: 2097155 bytes; at most 1048576");
+}
+
+// GIVEN an unknown key of 5 MB WHEN reported THEN the message echoes 80 bytes of it and its size.
+TEST(TomlReader, LongKeysAreCutInMessages) {
+  const std::string key(5u << 20, 'k');
+  const std::string msg = error_of([&] {
+    TomlDocument doc = TomlDocument::from_string(key + " = 1\n", "long.toml", TomlLimits{8u << 20, 16});
+    doc.root().reject_unknown_keys();
+  });
+  EXPECT_LT(msg.size(), 300u) << msg.substr(0, 300);
+  EXPECT_NE(msg.find(std::string(80, 'k') + "... (5242880 bytes): unknown key"), std::string::npos) << msg.substr(0, 300);
+  EXPECT_EQ(cut_for_message("\xc3\xa9\xc3\xa9", 3), "\xc3\xa9... (4 bytes)");  // not inside the second é
 }
 
 }  // namespace
