@@ -15,6 +15,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FORMSIM_BUILD_TESTS "Build unit and multi-process tests" ON)
 option(FORMSIM_BUILD_BENCHMARKS "Build benchmarks" ON)
 option(FORMSIM_WERROR "Treat warnings in project code as errors" ON)
+# Sanitizers for every target, e.g. -DFORMSIM_SANITIZE=address,undefined (CMakePresets.json: asan-ubsan).
+# UBSan does not recover: the first report ends the program, so a test that meets one fails.
+set(FORMSIM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+if(FORMSIM_SANITIZE)
+  add_compile_options(-fsanitize=${FORMSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FORMSIM_SANITIZE})
+endif()
+# libFuzzer fuzzers of fuzz/ (clang only; CMakePresets.json: fuzz); without it they are corpus replays.
+option(FORMSIM_FUZZ "Build the fuzz targets as libFuzzer fuzzers (clang)" OFF)
+if(FORMSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FORMSIM_FUZZ needs clang (Debian: clang-14 libclang-rt-14-dev; scripts/setup installs them)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzers in every library they reach
+endif()
 
 # ---- dependencies (all from Debian 12 packages, see scripts/setup) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -59,6 +74,7 @@ add_subdirectory(messaging)     # 4b. vendor-neutral messaging layer with Fast D
 add_subdirectory(apps)          # 5. processes: formsim, formsim-probe, formsim-vehicle, formsim-coordinator
 if(FORMSIM_BUILD_TESTS)
   add_subdirectory(tests)       # what spans processes
+  add_subdirectory(fuzz)        # fuzz targets of the readers and wire decoders (replayed, or fuzzed with clang)
 endif()
 if(FORMSIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

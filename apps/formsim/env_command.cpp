@@ -503,13 +503,13 @@ struct IgrfOptions : Common {
   double year = 0.0;
   double lat = 0.0;
   double lon = 0.0;
-  double alt_km = 0.0;
+  double height_km = 0.0;
   double radius_km = 0.0;
   bool geocentric = false;
   std::string file;
   CLI::Option* utc_opt = nullptr;
   CLI::Option* year_opt = nullptr;
-  CLI::Option* alt_opt = nullptr;
+  CLI::Option* height_opt = nullptr;
   CLI::Option* radius_opt = nullptr;
 };
 
@@ -522,14 +522,14 @@ void run_igrf(const IgrfOptions& o) {
   if (o.geocentric && o.radius_opt->count() == 0) {
     bad("--radius-km", "--geocentric needs the geocentric radius --radius-km");
   }
-  if (o.geocentric && o.alt_opt->count() > 0) {
-    bad("--alt-km", "with --geocentric give --radius-km, not --alt-km");
+  if (o.geocentric && o.height_opt->count() > 0) {
+    bad("--height-km", "with --geocentric give --radius-km, not --height-km");
   }
-  if (!o.geocentric && o.alt_opt->count() == 0) {
-    bad("--alt-km", "the height above the WGS-84 ellipsoid is required (or use --geocentric --radius-km)");
+  if (!o.geocentric && o.height_opt->count() == 0) {
+    bad("--height-km", "the height above the WGS-84 ellipsoid is required (or use --geocentric --radius-km)");
   }
   if (!o.geocentric && o.radius_opt->count() > 0) {
-    bad("--radius-km", "--radius-km needs --geocentric (geodetic positions take --alt-km)");
+    bad("--radius-km", "--radius-km needs --geocentric (geodetic positions take --height-km)");
   }
   env::CalendarDateTime utc;
   double year = o.year;
@@ -543,7 +543,7 @@ void run_igrf(const IgrfOptions& o) {
   const double lon = o.lon * kDegToRad;
   const env::MagneticField b = o.geocentric
                                    ? for_option("--radius-km", [&] { return field.geocentric(lat, lon, o.radius_km * 1e3); })
-                                   : for_option("--alt-km", [&] { return field.geodetic(lat, lon, o.alt_km * 1e3); });
+                                   : for_option("--height-km", [&] { return field.geodetic(lat, lon, o.height_km * 1e3); });
   json j;
   j["north_nT"] = b.north_nT;
   j["east_nT"] = b.east_nT;
@@ -557,7 +557,7 @@ void run_igrf(const IgrfOptions& o) {
   const Eigen::Vector3d r_ecef =
       o.geocentric ? Eigen::Vector3d(o.radius_km * 1e3 * std::cos(lat) * std::cos(lon),
                                      o.radius_km * 1e3 * std::cos(lat) * std::sin(lon), o.radius_km * 1e3 * std::sin(lat))
-                   : env::site_position_ecef_m(env::Geodetic{lat, lon, o.alt_km * 1e3}, env::kWgs84);
+                   : env::site_position_ecef_m(env::Geodetic{lat, lon, o.height_km * 1e3}, env::kWgs84);
   const Eigen::Vector3d b_ecef = field.field_ecef_nT(r_ecef);
   j["field_ecef_nT"] = vec(b_ecef);
   if (have_utc && utc.year >= 1960) {
@@ -580,7 +580,7 @@ void add_igrf(CLI::App* env_cmd) {
   add_lon(cmd, o->lon)->required();
   // Finite and bounded (1e6 km, 157 Earth radii: far beyond where an internal-field model means
   // anything); below the surface is the model's own error, which names the height.
-  o->alt_opt = cmd->add_option("--alt-km", o->alt_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
+  o->height_opt = cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
                    ->check(in_range(-1e6, 1e6, "height", "km"));
   o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric)")
                       ->check(in_range(0.0, 1e6, "radius", "km"));
@@ -588,7 +588,7 @@ void add_igrf(CLI::App* env_cmd) {
   cmd->add_option("--file", o->file, "Read the IAGA coefficient table from this file instead of the embedded one")
       ->check(CLI::ExistingFile);
   add_common(cmd, *o);
-  cmd->footer("Example: formsim env igrf --year 2025.0 --lat 45 --lon -75 --alt-km 0");
+  cmd->footer("Example: formsim env igrf --year 2025.0 --lat 45 --lon -75 --height-km 0");
   cmd->callback([o] { run_igrf(*o); });
 }
 
@@ -665,13 +665,13 @@ void run_orbit(const OrbitOptions& o) {
   env::OrbitState s0 = env::seed001_initial_state();
   const bool have_state = !o.r_km.empty() || !o.v_km_s.empty();
   if (have_state && !o.elements.empty()) {
-    bad("--elements", "give either --elements or --r-km/--v-km-s, not both");
+    bad("--elements", "give either --elements or --r-eci-km/--v-eci-km-s, not both");
   }
   if (have_state) {
     if (o.r_km.empty() || o.v_km_s.empty()) {
-      bad(o.r_km.empty() ? "--r-km" : "--v-km-s", "a state needs both --r-km and --v-km-s");
+      bad(o.r_km.empty() ? "--r-eci-km" : "--v-eci-km-s", "a state needs both --r-eci-km and --v-eci-km-s");
     }
-    s0 = env::OrbitState{parse_vector3("--r-km", o.r_km) * 1e3, parse_vector3("--v-km-s", o.v_km_s) * 1e3};
+    s0 = env::OrbitState{parse_vector3("--r-eci-km", o.r_km) * 1e3, parse_vector3("--v-eci-km-s", o.v_km_s) * 1e3};
   }
   if (!o.elements.empty()) {
     std::vector<double> v;
@@ -696,7 +696,7 @@ void run_orbit(const OrbitOptions& o) {
   env::GravityModel gravity;
   gravity.j2 = o.j2;
   json j;
-  j["initial"] = for_option(have_state ? "--r-km" : "--elements", [&] { return describe(s0, gravity); });
+  j["initial"] = for_option(have_state ? "--r-eci-km" : "--elements", [&] { return describe(s0, gravity); });
   if (o.dt_s != 0.0) {
     env::OrbitState s1;
     long steps = 0;
@@ -733,8 +733,8 @@ void add_orbit(CLI::App* env_cmd) {
   auto o = std::make_shared<OrbitOptions>();
   CLI::App* cmd = env_cmd->add_subcommand(
       "orbit", "Elements <-> state and propagation (default state: seed 001, r = [0, 9400, 0] km, v = [6.4, 0, 0] km/s)");
-  cmd->add_option("--r-km", o->r_km, "ECI position, km: X,Y,Z (write --r-km=-7000,0,0 when X < 0)");
-  cmd->add_option("--v-km-s", o->v_km_s, "ECI velocity, km/s: X,Y,Z");
+  cmd->add_option("--r-eci-km", o->r_km, "ECI position, km: X,Y,Z (write --r-eci-km=-7000,0,0 when X < 0)");
+  cmd->add_option("--v-eci-km-s", o->v_km_s, "ECI velocity, km/s: X,Y,Z");
   cmd->add_option("--elements", o->elements, "a_km,e,i_deg,raan_deg,argp_deg,nu_deg instead of a state");
   cmd->add_option("--dt-s", o->dt_s, "Propagate by this many seconds (either sign)")
       ->check(in_range(-1e10, 1e10, "duration", "s"));

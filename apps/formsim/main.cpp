@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli/cli.hpp"
 #include "apps/formsim/env_command.hpp"
 #include "apps/formsim/run_command.hpp"
 #include "apps/formsim/summarize_command.hpp"
@@ -40,20 +41,8 @@ std::string command_path(const CLI::App& app) {
   return path;
 }
 
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (c == '\n') {
-      c = ' ';
-    }
-  }
-  while (!text.empty() && text.back() == ' ') {
-    text.pop_back();
-  }
-  return text;
-}
-
 int bad_input(const CLI::App& app, const std::string& what) {
-  std::cerr << "formsim: error: " << one_line(what) << " (see '" << command_path(app) << " --help')\n";
+  std::cerr << "formsim: error: " << formsim::cli::one_line(what) << " (see '" << command_path(app) << " --help')\n";
   return kExitBadInput;
 }
 
@@ -64,8 +53,7 @@ int main(int argc, char** argv) {
                "one process) and its space-environment toolbox.",
                "formsim"};
   app.set_version_flag("--version", formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML FILE, one section per subcommand: [env.igrf] lat = 45");
-  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  formsim::cli::add_config_option(app, "Read options from a TOML FILE, one section per subcommand: [env.igrf] lat = 45");
   app.require_subcommand(1);
   app.footer(
       "Examples (scenarios/README.md describes the scenario files; 'formsim run --help', 'formsim env --help'):\n"
@@ -73,7 +61,7 @@ int main(int argc, char** argv) {
       "  formsim run scenarios/mekf-vectors.toml --inprocess --out out/mekf\n"
       "  formsim env time --utc 2022-03-24T12:02:00\n"
       "  formsim env sun --utc 2006-04-02T00:00:00 --model almanac --frame mod\n"
-      "  formsim env igrf --year 2025.5 --lat 45 --lon -75 --alt-km 400 --text\n"
+      "  formsim env igrf --year 2025.5 --lat 45 --lon -75 --height-km 400 --text\n"
       "Exit status: 0 ok, 2 bad input (one line on stderr names the argument), 1 other failure.");
 
   // Subcommands, one file each.
@@ -101,7 +89,7 @@ int main(int argc, char** argv) {
   } catch (const std::out_of_range& e) {
     return bad_input(app, e.what());
   } catch (const std::exception& e) {
-    std::cerr << "formsim: failure: " << one_line(e.what()) << "\n";
+    std::cerr << "formsim: failure: " << formsim::cli::one_line(e.what()) << "\n";
     return kExitFailure;
   }
   return 0;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli/cli.hpp"
 #include "apps/formsim/launcher.hpp"
 #include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
@@ -206,9 +208,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "Scenario file (TOML; format in scenarios/README.md)")->required();
   cmd->add_flag("--inprocess", o->inprocess, "Run every vehicle and the coordinator in this process (default: one process each, over DDS)");
   cmd->add_option("--out", o->out, "Output directory: telemetry/, summary.json, plots/ (required with --inprocess; else default out/<scenario name>)");
-  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->check(CLI::Range(0LL, 9223372036854775807LL));
+  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->check(cli::decimal_range(0, INT64_MAX));
   cmd->add_option("--monte-carlo", o->monte_carlo, "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean and spread")
-      ->check(CLI::Range(1, 100000));
+      ->check(cli::decimal_range(1, 100000));
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
                   "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
       ->check(CLI::PositiveNumber)->capture_default_str();

@@ -2,12 +2,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "apps/cli/cli.hpp"
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
 #include "sim/telemetry.hpp"
@@ -63,7 +66,8 @@ void add_summarize_command(CLI::App& app) {
   cmd->add_option("--dds", o->dds, "What to record as the DDS setting: fastdds, cyclonedds, mixed or none");
   cmd->add_option("--processes", o->processes, "Number of processes the run used")->check(CLI::PositiveNumber);
   cmd->add_option("--wall-s", o->wall_s, "Wall-clock duration of the run [s], if known")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", o->seed, "The seed the processes used, if not the scenario's")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "The seed the processes used, if not the scenario's")
+      ->check(cli::decimal_range(0, INT64_MAX));
   cmd->footer("Example: formsim summarize scenarios/formation-converse.toml --out out/docker --dds mixed --processes 4");
   cmd->callback([o] { summarize(*o); });
 }

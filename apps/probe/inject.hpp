@@ -23,7 +23,7 @@
 namespace formsim::probe {
 
 struct InjectConfig {
-  std::string dds = "fastdds";
+  std::string dds = "cyclonedds";
   int domain = 0;
   std::string dds_config;
   std::string name;

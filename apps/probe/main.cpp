@@ -26,6 +26,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli/cli.hpp"
 #include "apps/probe/inject.hpp"
 #include "apps/probe/json.hpp"
 #include "formsim/version.hpp"
@@ -41,7 +42,7 @@ namespace mt = formsim::messaging::testing;
 using Seconds = std::chrono::duration<double>;
 
 struct Config {
-  std::string dds = "fastdds";
+  std::string dds = "cyclonedds";  // as every process's default
   int domain = 0;
   std::string dds_config;
   std::string partition;
@@ -350,9 +351,8 @@ int main(int argc, char** argv) {
   CLI::App app{"formsim-probe: publish deterministic samples of a formsim topic, or watch one and print "
                "each sample as a JSON line. Both DDS vendors are built in; pick one with --dds."};
   app.set_version_flag("--version", std::string("formsim-probe ") + formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML/INI file (keys are the long option names; "
-                                 "subcommand options go in a [publish] or [receive] section)");
-  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  formsim::cli::add_config_option(app, "Read options from a TOML file (keys are the long option names; "
+                                      "subcommand options go in a [publish] or [receive] section)");
   app.footer(
       "Examples (two terminals, any start order):\n"
       "  formsim-probe --dds cyclonedds --domain 7 receive --expect 10\n"
@@ -376,7 +376,7 @@ int main(int argc, char** argv) {
       ->envname("FORMSIM_DDS")
       ->capture_default_str();
   app.add_option("--domain", c.domain, "DDS domain id; every process of one test or formation uses the same")
-      ->check(CLI::Range(0, 232))
+      ->check(formsim::cli::decimal_range(0, 232))
       ->envname("FORMSIM_DOMAIN")
       ->capture_default_str();
   app.add_option("--dds-config", c.dds_config, "Folder with fastdds.xml and cyclonedds.xml")->check(CLI::ExistingDirectory);
@@ -452,7 +452,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "formsim-probe: " << e.what() << " (see formsim-probe --help)\n";
+    std::cerr << "formsim-probe: " << formsim::cli::one_line(e.what()) << " (see formsim-probe --help)\n";
     return 2;
   }
 

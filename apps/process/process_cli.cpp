@@ -1,9 +1,11 @@
 #include "apps/process/process_cli.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "apps/cli/cli.hpp"
 #include "formsim/version.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/types.hpp"
@@ -17,19 +19,18 @@ namespace fs = std::filesystem;
 
 void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help) {
   app.set_version_flag("--version", program + " " + formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
-  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  cli::add_config_option(app, "Read options from a TOML file (keys are the long option names)");
   app.add_option("--scenario", o.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--dds", o.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->check(CLI::Range(0, 232))
+  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->check(cli::decimal_range(0, 232))
       ->capture_default_str();
   app.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
                                                "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", o.out, "Output folder: " + outputs_help + " (default out/<scenario name>)");
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
-      ->check(CLI::Range(0LL, 9223372036854775807LL));
+      ->check(cli::decimal_range(0, INT64_MAX));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
       ->check(CLI::Range(0.001, 10.0))->capture_default_str();
   app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
@@ -42,7 +43,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, cons
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << program << ": " << e.what() << " (see " << program << " --help)\n";
+    std::cerr << program << ": " << cli::one_line(e.what()) << " (see " << program << " --help)\n";
     return kExitBadInput;
   }
   return std::nullopt;

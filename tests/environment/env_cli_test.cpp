@@ -196,7 +196,7 @@ TEST(EnvCli, IgrfGeodeticAndGeocentric) {
   EXPECT_NEAR(g["north_nT"].get<double>(), 25587.26, 0.1);
   EXPECT_NEAR(g["east_nT"].get<double>(), -826.43, 0.1);
   EXPECT_NEAR(g["down_nT"].get<double>(), -7422.32, 0.1);
-  const json d = run_json({"env", "igrf", "--utc", "2021-04-01T00:00:00", "--lat", "43.6532", "--lon", "-79.2832", "--alt-km", "0.076"});
+  const json d = run_json({"env", "igrf", "--utc", "2021-04-01T00:00:00", "--lat", "43.6532", "--lon", "-79.2832", "--height-km", "0.076"});
   const MagneticField m = IgrfModel::igrf14()
                               .at(decimal_year(parse_iso8601("2021-04-01T00:00:00")))
                               .geodetic(43.6532 * kDegToRad, -79.2832 * kDegToRad, 76.0);
@@ -247,7 +247,7 @@ TEST(EnvCli, TextHelpVersionAndConfig) {
   EXPECT_NE(help.out.find("formsim env time --utc"), std::string::npos);
   const Result env_help = run({"env", "igrf", "--help"});
   EXPECT_EQ(env_help.status, 0);
-  EXPECT_NE(env_help.out.find("--alt-km"), std::string::npos);
+  EXPECT_NE(env_help.out.find("--height-km"), std::string::npos);
   // --config: options from a TOML file, one section per subcommand.
   const std::filesystem::path cfg = std::filesystem::temp_directory_path() / ("formsim_cli_" + std::to_string(::getpid()) + ".toml");
   {
@@ -282,24 +282,24 @@ TEST(EnvCli, RejectsBadInputWithExitTwoNamingTheArgument) {
   expect_rejected({"env", "sunrise", "--date", "2022-03-24T12:00:00Z", "--lat", "0", "--lon", "0"}, "--date", "YYYY-MM-DD");
   expect_rejected({"env", "sun", "--utc", "2020-01-01T00:00:00", "--model", "vsop"}, "--model");
   expect_rejected({"env", "sun-altaz", "--utc", "2020-01-01T00:00:00", "--lat", "-91", "--lon", "0"}, "--lat");
-  expect_rejected({"env", "igrf", "--year", "1850", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--year", "1850");
-  expect_rejected({"env", "igrf", "--year", "2031", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--year");
-  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--alt-km", "-100"}, "--alt-km", "-100");
+  expect_rejected({"env", "igrf", "--year", "1850", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year", "1850");
+  expect_rejected({"env", "igrf", "--year", "2031", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year");
+  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "-100"}, "--height-km", "-100");
   expect_rejected({"env", "igrf", "--year", "2020", "--geocentric", "--lat", "0", "--lon", "0", "--radius-km", "6000"},
                   "--radius-km", "below");
-  expect_rejected({"env", "igrf", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--utc/--year");
-  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--alt-km", "inf"}, "--alt-km", "not a number");
-  expect_rejected({"env", "igrf", "--year", "", "--lat", "0", "--lon", "0", "--alt-km", "0"}, "--year", "not a number");
+  expect_rejected({"env", "igrf", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--utc/--year");
+  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "inf"}, "--height-km", "not a number");
+  expect_rejected({"env", "igrf", "--year", "", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year", "not a number");
   expect_rejected({"env", "eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=-1e200,0,0"}, "--r-eci-km", "outside");
   expect_rejected({"env", "eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=7000,0,0,"}, "--r-eci-km", "three");
-  expect_rejected({"env", "igrf", "--utc", "2020-01-01T00:00:00", "--year", "2020", "--lat", "0", "--lon", "0", "--alt-km", "0"},
+  expect_rejected({"env", "igrf", "--utc", "2020-01-01T00:00:00", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "0"},
                   "--utc/--year");
-  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0"}, "--alt-km");
+  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0"}, "--height-km");
   expect_rejected({"env", "eclipse", "--utc", "2020-01-01T00:00:00", "--r-eci-km", "1,2"}, "--r-eci-km", "three");
   expect_rejected({"env", "eclipse", "--utc", "2020-01-01T00:00:00", "--r-eci-km", "100,0,0"}, "--r-eci-km", "inside the Earth");
-  expect_rejected({"env", "orbit", "--r-km", "7000,0,0"}, "--v-km-s");
+  expect_rejected({"env", "orbit", "--r-eci-km", "7000,0,0"}, "--v-eci-km-s");
   expect_rejected({"env", "orbit", "--j2", "--dt-s", "10"}, "--j2");
-  expect_rejected({"env", "orbit", "--r-km", "7000,0,0", "--v-km-s", "0,12,0"}, "--r-km", "elliptic");
+  expect_rejected({"env", "orbit", "--r-eci-km", "7000,0,0", "--v-eci-km-s", "0,12,0"}, "--r-eci-km", "elliptic");
   expect_rejected({"env", "moon", "--utc", "2020-01-01T00:00:00", "--frame", "icrs"}, "--frame");
   expect_rejected({"env", "sun", "--utc", "2020-01-01T00:00:00", "--bogus"}, "--bogus");
   expect_rejected({"env", "nonsense"}, "nonsense");

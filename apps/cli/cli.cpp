@@ -1,0 +1,70 @@
+#include "apps/cli/cli.hpp"
+
+#include <charconv>
+#include <istream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "sim/toml_reader.hpp"
+
+namespace formsim::cli {
+
+namespace {
+
+constexpr std::size_t kMaxConfigBytes = 1u << 20;
+constexpr int kMaxConfigKeyParts = 8;  // [env.igrf] lat: 3; the deepest subcommand is two levels down
+
+// CLI11's TOML reader behind the bounds of sim::toml_bounds_problem.
+class BoundedConfig : public CLI::ConfigTOML {
+ public:
+  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
+    std::string text;
+    text.resize(kMaxConfigBytes + 1);
+    input.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(input.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw CLI::ConfigError("the file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+    if (const auto p = sim::toml_bounds_problem(text, sim::TomlLimits{kMaxConfigBytes, kMaxConfigKeyParts}))
+      throw CLI::ConfigError("line " + std::to_string(p->line) + ": " + p->problem);
+    std::istringstream bounded(text);
+    return CLI::ConfigTOML::from_config(bounded);
+  }
+};
+
+}  // namespace
+
+void add_config_option(CLI::App& app, const std::string& help) {
+  app.set_config("--config", "", help);
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  app.config_formatter(std::make_shared<BoundedConfig>());
+}
+
+CLI::Validator decimal_range(std::int64_t lo, std::int64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& value) -> std::string {
+        const std::string shown = one_line(value, 40);
+        const bool digits = !value.empty() && value.find_first_not_of("0123456789", value[0] == '-' ? 1 : 0) == std::string::npos &&
+                            value != "-";
+        if (!digits) return "'" + shown + "' is not a decimal integer in " + range;
+        std::int64_t v = 0;
+        const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+        if (r.ec != std::errc() || r.ptr != value.data() + value.size() || v < lo || v > hi)
+          return shown + " is not in " + range;
+        value = std::to_string(v);  // "010" -> "10": CLI11 converts with base 0
+        return std::string();
+      },
+      "INT in " + range);
+}
+
+std::string one_line(std::string_view what, std::size_t max_bytes) {
+  std::string text = sim::cut_for_message(what, max_bytes);
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace formsim::cli
