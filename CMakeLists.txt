@@ -59,6 +59,7 @@ if(FORMSIM_BUILD_BENCHMARKS)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(FormsimTargets)
 
 # Generated version header shared by every executable.
@@ -81,3 +82,33 @@ if(FORMSIM_BUILD_BENCHMARKS)
 endif()
 
 formsim_check_layers()
+
+# ---- install (cmake --install BUILD --prefix P) and package (cpack -G DEB) ----
+# P/bin: every executable; P/share/formsim: plot_run.py (+ the interpreter it runs under), scenarios/,
+# config/ (DDS discovery files, found by the processes relative to themselves); P/lib and
+# P/include/formsim: the model libraries and their headers, with find_package(formsim) support.
+install(FILES scripts/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/formsim)
+install(CODE "file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/formsim/plot_run.python\" \"${FORMSIM_PYTHON}\\n\")")
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/formsim/scenarios FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
+install(DIRECTORY config/docker DESTINATION ${CMAKE_INSTALL_DATADIR}/formsim/config FILES_MATCHING PATTERN "*.xml")
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/formsim)
+include(CMakePackageConfigHelpers)
+set(FORMSIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/formsim)
+install(EXPORT formsimTargets NAMESPACE formsim:: DESTINATION ${FORMSIM_CMAKE_DIR})
+configure_package_config_file(cmake/formsimConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/formsimConfig.cmake
+                              INSTALL_DESTINATION ${FORMSIM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/formsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/formsimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/formsimConfigVersion.cmake
+        DESTINATION ${FORMSIM_CMAKE_DIR})
+
+set(CPACK_PACKAGE_NAME formsim)
+set(CPACK_PACKAGE_VENDOR "formsim")
+set(CPACK_PACKAGE_CONTACT "formsim maintainers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: the Debian packages of every shared library linked
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-matplotlib")  # formsim run's plots (optional)
+include(CPack)

@@ -1,8 +1,9 @@
 # Helpers that every folder uses to declare its targets.
 #
 #   formsim_warnings(<target>)             warnings on (and -Werror when FORMSIM_WERROR) for project code
-#   formsim_model_library(<name> LAYER <environment|vehicle|coordinator> SOURCES ... DEPS ...)
-#                                          a pure model library: no DDS may appear in its link closure
+#   formsim_model_library(<name> LAYER <environment|vehicle|coordinator|sim> SOURCES ... DEPS ...)
+#                                          a pure model library: no DDS may appear in its link closure;
+#                                          installed (with its folder's headers) and exported as formsim::<name>
 #   formsim_unit_test(<name> SOURCES ... DEPS ...)   a GoogleTest executable registered with ctest
 #   formsim_check_layers()                 fails configuration if a model library reaches a DDS library
 
@@ -27,9 +28,15 @@ function(formsim_model_library name)
   cmake_parse_arguments(ARG "" "LAYER" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
   add_library(formsim::${name} ALIAS ${name})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/formsim>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   formsim_warnings(${name})
+  # Installed as lib/lib<name>.a and include/formsim/<layer>/*.hpp; `find_package(formsim)` gives
+  # formsim::<name> (cmake/formsimConfig.cmake.in).
+  install(TARGETS ${name} EXPORT formsimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/formsim/${ARG_LAYER}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "test" EXCLUDE PATTERN "cmake" EXCLUDE PATTERN "data" EXCLUDE)
   set_property(TARGET ${name} PROPERTY FORMSIM_LAYER ${ARG_LAYER})
   set_property(GLOBAL APPEND PROPERTY FORMSIM_MODEL_LIBRARIES ${name})
 endfunction()

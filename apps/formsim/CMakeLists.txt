@@ -15,3 +15,4 @@ formsim_warnings(formsim)
 # configure_file re-copies whenever the script changes (it is a configure dependency).
 configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot_run.py COPYONLY)
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plot_run.python CONTENT "${FORMSIM_PYTHON}\n")
+install(TARGETS formsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # plot_run.py: the top-level install rules

@@ -45,21 +45,30 @@ struct RunOptions {
   int monte_carlo = 0;
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
   bool no_plots = false;
-  std::string python;       // empty: from plot_run.python next to the executable, else python3
-  std::string plot_script;  // empty: plot_run.py next to the executable
+  std::string python;       // empty: from plot_run.python (data_file), else python3
+  std::string plot_script;  // empty: plot_run.py (data_file)
   LauncherOptions launcher;  // without --inprocess (apps/formsim/launcher.hpp)
 };
 
-// The directory of this executable (/proc/self/exe), where the build copies plot_run.py and
-// records the Python interpreter CMake found (plot_run.python).
+// The directory of this executable (/proc/self/exe).
 fs::path executable_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::path() : exe.parent_path();
 }
 
+// plot_run.py and plot_run.python (the Python interpreter CMake found): next to the executable in a
+// build tree, in ../share/formsim/ in an installed one (cmake --install, the .deb). Found relative to
+// the executable, so `P/bin/formsim run` works from any directory.
+fs::path data_file(const std::string& name) {
+  const fs::path beside = executable_dir() / name;
+  const fs::path installed = executable_dir().parent_path() / "share" / "formsim" / name;
+  std::error_code ec;
+  return fs::is_regular_file(beside, ec) || !fs::is_regular_file(installed, ec) ? beside : installed;
+}
+
 std::string default_python() {
-  const fs::path f = executable_dir() / "plot_run.python";
+  const fs::path f = data_file("plot_run.python");
   std::ifstream in(f);
   std::string line;
   if (in && std::getline(in, line) && !line.empty()) return line;
@@ -69,7 +78,7 @@ std::string default_python() {
 // Runs python plot_run.py OUT; returns its exit status (or -1 if it could not start).
 int run_plots(const RunOptions& o, const std::string& out_dir) {
   const std::string python = o.python.empty() ? default_python() : o.python;
-  const std::string script = o.plot_script.empty() ? (executable_dir() / "plot_run.py").string() : o.plot_script;
+  const std::string script = o.plot_script.empty() ? data_file("plot_run.py").string() : o.plot_script;
   if (!fs::is_regular_file(script)) {
     std::cerr << "formsim run: warning: no plots: plot script " << script << " not found (--plot-script)\n";
     return -1;
@@ -216,7 +225,8 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_run.py");
   cmd->add_option("--python", o->python, "Python interpreter with matplotlib for the plots (default: the one found at build time)");
-  cmd->add_option("--plot-script", o->plot_script, "Plot script (default: plot_run.py next to this executable)");
+  cmd->add_option("--plot-script", o->plot_script,
+                  "Plot script (default: plot_run.py next to this executable, or in ../share/formsim/)");
   add_launcher_options(*cmd, o->launcher);
   cmd->footer(
       "Examples:\n"

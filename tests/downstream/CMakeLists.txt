@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.22)
+project(formsim_downstream CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(formsim 0.1 REQUIRED)
+add_executable(closed_loop closed_loop.cpp)
+target_link_libraries(closed_loop PRIVATE formsim::vehicle_models)
+enable_testing()
+add_test(NAME closed_loop COMMAND closed_loop)
