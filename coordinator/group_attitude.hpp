@@ -1,5 +1,5 @@
 #pragma once
-// Attitudes of a group, seed 001 §VII: the converse attitude and the average attitude.
+// Attitudes of a group, Santos, §VII: the converse attitude and the average attitude.
 // Quaternions in the convention of vehicle/attitude.hpp (q̄ = [q1 q2 q3 q4], A(q̄) maps ECI → body).
 #include <vector>
 
@@ -8,7 +8,7 @@
 namespace formsim::coordinator {
 
 // The converse attitude of a vehicle whose two partners are at q̄_a and q̄_b (seed §VII with the
-// DESIGN.md erratum): the half-way rotation from q̄_a to q̄_b applied to q̄_a,
+// docs/REFERENCES.md erratum): the half-way rotation from q̄_a to q̄_b applied to q̄_a,
 //   q̄_ba = q̄_b ⊗ q̄_a⁻¹ (sign with q4 ≥ 0, the shorter way),  θ = 2 arccos(q_ba,4),  e = q_ba/‖q_ba‖,
 //   q̄_half = [e sin(θ/4), cos(θ/4)],  q̄_con = q̄_half ⊗ q̄_a.
 // For SV1 of the seed: converse_attitude(q̄2, q̄3). Equidistant from both, at half their separation

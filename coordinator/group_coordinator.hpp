@@ -1,5 +1,5 @@
 #pragma once
-// The group coordinator (seed 001 §VII) as a pure state machine, stepped once per tick.
+// The group coordinator (Santos, §VII) as a pure state machine, stepped once per tick.
 //
 //   GroupCoordinator gc(config, {1, 2, 3});
 //   TickOutput out = gc.step(input);   // input.tick strictly increasing

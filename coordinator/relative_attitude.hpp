@@ -1,5 +1,5 @@
 #pragma once
-// Relative attitude determination from line-of-sight (LOS) beacon measurements, seed 001 §VI:
+// Relative attitude determination from line-of-sight (LOS) beacon measurements, Santos, §VI:
 // FAMD (eq. 66–81) followed by TRIAD (eq. 82–84, vehicle/triad.hpp), three vehicles at a time.
 //
 // Notation (quaternions in the convention of vehicle/attitude.hpp):

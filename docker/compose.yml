@@ -3,14 +3,15 @@
 # DDS runs over UDP with multicast discovery (config/docker/); shared memory does not cross
 # containers. docker/run-formation.sh builds the images, runs this file and checks the result.
 #   FORMSIM_SCENARIO  scenario name in scenarios/ (three vehicles, with a [coordinator])
-#   FORMSIM_OUT       host folder for telemetry/, stats/ (mounted at /out)
+#   FORMSIM_OUT       host folder for telemetry/, stats/ (mounted at /out; default out/docker/compose
+#                     of the repository: relative paths here are taken from this file's folder)
 version: "3.7"
 
 x-formsim: &formsim
   image: formsim:latest
   networks: [formation]
   volumes:
-    - ${FORMSIM_OUT:?set FORMSIM_OUT}:/out
+    - ${FORMSIM_OUT:-../out/docker/compose}:/out
 
 services:
   coordinator:

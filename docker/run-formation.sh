@@ -10,7 +10,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scenario=${1:-formation-converse}
 build=${2:-build}
 [[ -f "scenarios/$scenario.toml" ]] || { echo "run-formation: no scenarios/$scenario.toml" >&2; exit 2; }
-command -v docker-compose >/dev/null || { echo "run-formation: docker-compose is not installed (scripts/setup)" >&2; exit 2; }
+# Compose v2 is `docker compose` (a Docker CLI plugin), v1 is Debian 12's `docker-compose`: either works.
+if docker compose version >/dev/null 2>&1; then
+  compose_cmd=(docker compose)
+elif command -v docker-compose >/dev/null; then
+  compose_cmd=(docker-compose)
+else
+  echo "run-formation: neither 'docker compose' nor 'docker-compose' is installed (scripts/setup)" >&2; exit 2
+fi
 
 docker/build-images.sh "$build"
 
@@ -18,7 +25,7 @@ out=$(realpath -m "${FORMSIM_DOCKER_OUT:-out/docker/$scenario}")
 rm -rf "$out" "$out-inprocess"
 mkdir -p "$out"
 project="formsim-$$"
-compose=(docker-compose -p "$project" -f docker/compose.yml)
+compose=("${compose_cmd[@]}" -p "$project" -f docker/compose.yml)
 export FORMSIM_OUT="$out" FORMSIM_SCENARIO="$scenario"
 cleanup() { "${compose[@]}" down --remove-orphans >/dev/null 2>&1 || true; }
 trap cleanup EXIT

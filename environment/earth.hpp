@@ -1,5 +1,5 @@
 #pragma once
-// Earth shape and frames. Seed 000 §2 (site vector, geocentric/geodetic latitude), seed 002 §3.2
+// Earth shape and frames. Nguyen, §2 (site vector, geocentric/geodetic latitude), Pillet, §3.2
 // (ECI, ECEF, orbit and body frames). Rotation matrices are named `<to>_from_<from>`: the matrix
 // M = itrs_from_gcrs(...) maps GCRS components to ITRS components, v_itrs = M · v_gcrs.
 //
@@ -22,7 +22,7 @@ struct Ellipsoid {
 };
 
 inline constexpr Ellipsoid kWgs84{kWgs84SemiMajorAxisM, kWgs84Flattening};
-// Seed 000 §2.1 (Vallado): R⊕ = 6378.1363 km, e⊕ = 0.081 819 221 456 (f = 0.003 352 813 178).
+// Nguyen, §2.1 (Vallado): R⊕ = 6378.1363 km, e⊕ = 0.081 819 221 456 (f = 0.003 352 813 178).
 inline constexpr Ellipsoid kSeedEllipsoid{kEarthEquatorialRadiusM, kEarthFlattening};
 
 struct Geodetic {
@@ -31,7 +31,7 @@ struct Geodetic {
   double height_m = 0.0;       // above the ellipsoid
 };
 
-// Seed 000 §2.4 site vector (with the errata's S⊕ = R⊕(1 − e²)/√(1 − e² sin²φ)):
+// Nguyen, §2.4 site vector (with the errata's S⊕ = R⊕(1 − e²)/√(1 − e² sin²φ)):
 //   r = [(C + h) cosφ cosλ, (C + h) cosφ sinλ, (S + h) sinφ],  C = R⊕/√(1 − e² sin²φ).
 Eigen::Vector3d site_position_ecef_m(const Geodetic& site, const Ellipsoid& ellipsoid = kWgs84);
 
@@ -60,12 +60,12 @@ Eigen::Matrix3d tod_from_gcrs(const JulianDate& jd_tt);
 // North-East-Down at a geodetic (or, given geocentric latitude, spherical) site.
 Eigen::Matrix3d ned_from_ecef(double latitude_rad, double longitude_rad);
 
-// Seed 002 §3.2.3 orbit frame (LVLH): z toward the Earth's centre, y = −(r × v)/|r × v| (opposite
+// Pillet, §3.2.3 orbit frame (LVLH): z toward the Earth's centre, y = −(r × v)/|r × v| (opposite
 // the orbit normal), x = y × z (along the direction of motion; equal to v̂ on a circular orbit).
 // Throws invalid_argument if r and v are parallel or zero.
 Eigen::Matrix3d orbit_from_eci(const Eigen::Vector3d& r_eci_m, const Eigen::Vector3d& v_eci_m_s);
 
-// Seed 002 §3.2.4 body frame (x front, y right, z down) relative to the orbit frame by a
+// Pillet, §3.2.4 body frame (x front, y right, z down) relative to the orbit frame by a
 // yaw (z) – pitch (y) – roll (x) sequence: body_from_orbit = R1(roll) R2(pitch) R3(yaw). With zero
 // angles the body axes coincide with the orbit frame (x along track, z nadir).
 Eigen::Matrix3d body_from_orbit_321(double roll_rad, double pitch_rad, double yaw_rad);

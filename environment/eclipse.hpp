@@ -1,9 +1,9 @@
 #pragma once
-// Eclipses by a spherical Earth: the seed-001 occultation condition (eq. 11, point Sun,
+// Eclipses by a spherical Earth: the Santos occultation condition (eq. 11, point Sun,
 // cylindrical shadow) and a conical umbra/penumbra model giving the visible fraction of the solar
 // disk (sun sensors, solar power).
 //
-// Seed 001 eq. 11 as printed, d = r − (ŝ·r̂) r, is garbled; the normal component of r to the
+// Santos, eq. 11 as printed, d = r − (ŝ·r̂) r, is garbled; the normal component of r to the
 // Earth–Sun line is d = r − (ŝ·r) ŝ, ŝ = s_p/|s_p|. Occultation: R⊕ > |d| and X > P, with X the
 // Sun → spacecraft and P the Sun → Earth distance.
 

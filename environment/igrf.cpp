@@ -22,7 +22,7 @@ namespace {
 
 constexpr int index_of(int n, int m) { return n * (n + 1) / 2 + m; }
 
-// Schmidt factors S_{n,m} of seed 000 §6.
+// Schmidt factors S_{n,m} of Nguyen, §6.
 struct SchmidtFactors {
   std::array<double, kIgrfCoefficientCount> s{};
   SchmidtFactors() {

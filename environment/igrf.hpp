@@ -1,6 +1,6 @@
 #pragma once
 // IGRF-14, the International Geomagnetic Reference Field (IAGA V-MOD, 2024): degree 13, 1900–2030.
-// Seed 000 §6 with the DESIGN.md erratum for B_φ.
+// Nguyen, §6 with the docs/REFERENCES.md erratum for B_φ.
 //
 //   V = a Σₙ (a/r)ⁿ⁺¹ Σₘ (gₙᵐ cos mφ + hₙᵐ sin mφ) Pₙᵐ(cos θ),  B = −∇V,  a = 6371.2 km,
 //   Pₙᵐ Schmidt semi-normalised = S_{n,m} P^{n,m} with the Gauss-normalised recursion

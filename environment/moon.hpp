@@ -1,8 +1,8 @@
 #pragma once
-// The Moon: the Astronomical Almanac low-precision position (seed 000 §5.2, Vallado Alg. 31), a
-// precise position (ERFA eraMoon98), and its phase (seed 000 §5.3).
+// The Moon: the Astronomical Almanac low-precision position (Nguyen, §5.2, Vallado Alg. 31), a
+// precise position (ERFA eraMoon98), and its phase (Nguyen, §5.3).
 //
-// Seed 000 §5.2 corrected (DESIGN.md errata and environment/test/moon_test.cpp):
+// Nguyen, §5.2 corrected (docs/REFERENCES.md errata and environment/test/moon_test.cpp):
 //   λ = 218.32° + 481 267.8813° T + 6.29° sin M − 1.27° sin(M − 2D) + 0.66° sin 2D + 0.21° sin 2M
 //       − 0.19° sin M☉ − 0.11° sin 2u            (the seed omits the 218.32° + … T term and prints
 //                                                  sin u for sin 2u)
@@ -25,7 +25,7 @@ struct MoonAlmanac {
   Eigen::Vector3d position_mod_m;       // Earth → Moon, mean equator and equinox of date
   Eigen::Vector3d unit_mod;
   double distance_earth_radii = 0.0;    // 1 / sin ϑ
-  double distance_m = 0.0;              // R⊕ (6378.1363 km, seed 000 §2.1) / sin ϑ
+  double distance_m = 0.0;              // R⊕ (6378.1363 km, Nguyen, §2.1) / sin ϑ
   double ecliptic_longitude_rad = 0.0;  // λ, [0, 2π)
   double ecliptic_latitude_rad = 0.0;   // φ
   double horizontal_parallax_rad = 0.0; // ϑ
@@ -50,7 +50,7 @@ enum class MoonPhaseName {
 const char* to_string(MoonPhaseName name);  // "new moon", "waxing crescent", …
 
 struct MoonPhase {
-  // Seed 000 §5.3: phase = λ_moon − λ_sun (ecliptic longitudes), [0, 2π): 0 new, π/2 first quarter,
+  // Nguyen, §5.3: phase = λ_moon − λ_sun (ecliptic longitudes), [0, 2π): 0 new, π/2 first quarter,
   // π full, 3π/2 last quarter.
   double phase_angle_rad = 0.0;
   double illuminated_percent_seed = 0.0;  // 50 % (1 − cos phase), the seed's approximation
@@ -64,7 +64,7 @@ struct MoonPhase {
 // and the obliquity of date (for the ecliptic longitudes).
 MoonPhase moon_phase(const Eigen::Vector3d& r_sun_mod, const Eigen::Vector3d& r_moon_mod,
                      double obliquity_rad);
-// Seed 000 §5.3 with the Almanac Sun and Moon (both at the same jd).
+// Nguyen, §5.3 with the Almanac Sun and Moon (both at the same jd).
 MoonPhase moon_phase_almanac(const JulianDate& jd);
 // With ERFA's Sun (apparent) and Moon (eraMoon98), rotated to MOD (eraPmat06), obliquity eraObl06.
 MoonPhase moon_phase_precise(const JulianDate& jd_tt, const JulianDate& jd_tdb);

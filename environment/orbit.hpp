@@ -1,5 +1,5 @@
 #pragma once
-// Orbits: seed 001 §III eq. 10, r̈ = −μ r / r³ (plus optional J2). Classical elements ↔ Cartesian
+// Orbits: Santos, §III eq. 10, r̈ = −μ r / r³ (plus optional J2). Classical elements ↔ Cartesian
 // state, two-body propagation by Kepler's equation (f and g functions, elliptic orbits, robust to
 // e = 0.99), a fixed-step RK4 step for the vehicles, and an adaptive Dormand–Prince 5(4) propagator.
 // ECI components, SI units.
@@ -15,7 +15,7 @@ struct OrbitState {
   Eigen::Vector3d v_eci_m_s = Eigen::Vector3d::Zero();
 };
 
-// Seed 001 §VIII initial condition: r = [0, 9400 km, 0], v = [6.4 km/s, 0, 0] (a retrograde
+// Santos, §VIII initial condition: r = [0, 9400 km, 0], v = [6.4 km/s, 0, 0] (a retrograde
 // equatorial orbit, apoapsis 9400 km, e ≈ 0.034, period ≈ 2.4 h).
 OrbitState seed001_initial_state();
 

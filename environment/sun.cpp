@@ -17,7 +17,7 @@ constexpr double kLightTimePerAuDays = kAstronomicalUnitM / kSpeedOfLightM_S / k
 
 double deg(double d) { return d * kDegToRad; }
 
-// Seed 000 §4.2 angles, shared by the Sun vector and the equation of time.
+// Nguyen, §4.2 angles, shared by the Sun vector and the equation of time.
 struct AlmanacAngles {
   double mean_longitude_deg;
   double mean_anomaly_rad;
@@ -36,7 +36,7 @@ AlmanacAngles almanac_angles(double t) {
 
 }  // namespace
 
-// ---------------------------------------------------------------- Almanac (seed 000 §4.2)
+// ---------------------------------------------------------------- Almanac (Nguyen, §4.2)
 
 SunAlmanac sun_almanac(const JulianDate& jd) {
   const double t = julian_centuries_since_j2000(jd);
@@ -79,14 +79,14 @@ double equation_of_time_s(const JulianDate& jd_ut1) {
   return equation_of_time_rad(jd_ut1) * (kSecondsPerDay / kTwoPi);
 }
 
-// ---------------------------------------------------------------- Astronomy Answers (seed 002 §3.3)
+// ---------------------------------------------------------------- Astronomy Answers (Pillet, §3.3)
 
 SunAstronomyAnswers sun_astronomy_answers(const JulianDate& jd_ut, double latitude_rad,
                                           double east_longitude_rad) {
   if (!(std::fabs(latitude_rad) <= kHalfPi)) {
     throw std::invalid_argument("latitude_rad " + detail::format_number(latitude_rad) + " outside [−π/2, π/2]");
   }
-  // Table 1 and Table 2 of seed 002 (Astronomy Answers, Earth).
+  // Table 1 and Table 2 of Pillet (Astronomy Answers, Earth).
   constexpr double kM0 = 357.5291, kM1 = 0.98560028;
   constexpr double kC1 = 1.9148, kC2 = 0.0200, kC3 = 0.0003;
   constexpr double kPerihelion = 102.9373;
@@ -126,7 +126,7 @@ SunAstronomyAnswers sun_astronomy_answers(const JulianDate& jd_ut, double latitu
   const double a_south = std::atan2(std::sin(h), std::cos(h) * sp - std::tan(dec) * cp);
   out.azimuth_rad = wrap_two_pi(a_south + kPi);
 
-  // Solar transit as seed 002 writes it: n = round(n_x), n_x = (J − J2000 − J0)/J3 − l_w/360,
+  // Solar transit as Pillet writes it: n = round(n_x), n_x = (J − J2000 − J0)/J3 − l_w/360,
   // J_x = J + J3 (n − n_x), J_transit = J_x + J1 sin M + J2 sin 2λ☉ with M and λ☉ of this J.
   const double nx = (days - kJ0) / kJ3 - west_longitude_deg / 360.0;
   const double n = std::round(nx);
@@ -135,7 +135,7 @@ SunAstronomyAnswers sun_astronomy_answers(const JulianDate& jd_ut, double latitu
   return out;
 }
 
-// ---------------------------------------------------------------- circular (seed 001 eq. 12)
+// ---------------------------------------------------------------- circular (Santos, eq. 12)
 
 Eigen::Vector3d sun_circular_eci_m(double seconds_since_march_equinox, double period_s,
                                    double inclination_rad) {

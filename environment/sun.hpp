@@ -2,12 +2,12 @@
 // The Sun: four models of its position, its place in a site's sky, the equation of time, and
 // sunrise/sunset.
 //
-//   sun_almanac()            seed 000 §4.2, Astronomical Almanac low-precision (Vallado Alg. 29):
+//   sun_almanac()            Nguyen, §4.2, Astronomical Almanac low-precision (Vallado Alg. 29):
 //                            mean equator and equinox of date (MOD), apparent (aberration folded
 //                            into the mean longitude), no nutation; 0.01° over 1950–2050.
-//   sun_astronomy_answers()  seed 002 §3.3 (Astronomy Answers "Position of the Sun"): RA, Dec,
+//   sun_astronomy_answers()  Pillet, §3.3 (Astronomy Answers "Position of the Sun"): RA, Dec,
 //                            sidereal time, hour angle, altitude, azimuth for a site.
-//   sun_circular_eci_m()     seed 001 eq. 12: circular orbit of 1 AU inclined 23.4°.
+//   sun_circular_eci_m()     Santos, eq. 12: circular orbit of 1 AU inclined 23.4°.
 //   sun_precise_gcrs()       ERFA eraEpv00 (VSOP87-based, ≈ 0.05″ … few mas), light time and annual
 //                            aberration (eraAb) applied for the apparent direction.
 //
@@ -23,7 +23,7 @@
 
 namespace formsim::environment {
 
-// ---- seed 000 §4.2: Astronomical Almanac ----
+// ---- Nguyen, §4.2: Astronomical Almanac ----
 struct SunAlmanac {
   Eigen::Vector3d unit_mod;             // Earth → Sun, MOD frame
   double distance_au = 0.0;             // r☉ = 1.000 140 612 − 0.016 708 617 cos M − 0.000 139 589 cos 2M
@@ -39,14 +39,14 @@ SunAlmanac sun_almanac(const JulianDate& jd);
 // The hot path for onboard code: just the MOD unit vector.
 Eigen::Vector3d sun_unit_almanac_mod(const JulianDate& jd);
 
-// Equation of time from the Almanac Sun (seed 000 §3.3.2, corrected):
+// Equation of time from the Almanac Sun (Nguyen, §3.3.2, corrected):
 //   E = −1.914 666 471° sin M − 0.019 994 643° sin 2M + 2.466° sin 2λ − 0.053° sin 4λ,
 // apparent − mean solar time, as an angle (rad) and in seconds of time (1° = 240 s). The seed prints
 // sin λ for sin 2λ, 1.914 664 71 for 1.914 666 471 and 0.0053° for 0.053° (= ½ tan⁴(ε/2)).
 double equation_of_time_rad(const JulianDate& jd_ut1);
 double equation_of_time_s(const JulianDate& jd_ut1);
 
-// ---- seed 002 §3.3: Astronomy Answers ----
+// ---- Pillet, §3.3: Astronomy Answers ----
 struct SunAstronomyAnswers {
   double mean_anomaly_rad = 0.0;        // M = 357.5291° + 0.985 600 28° (JD − J2000)
   double equation_of_center_rad = 0.0;  // C = 1.9148° sin M + 0.0200° sin 2M + 0.0003° sin 3M
@@ -64,7 +64,7 @@ struct SunAstronomyAnswers {
 SunAstronomyAnswers sun_astronomy_answers(const JulianDate& jd_ut, double latitude_rad,
                                           double east_longitude_rad);
 
-// ---- seed 001 eq. 12: circular Sun ----
+// ---- Santos, eq. 12: circular Sun ----
 // r = r_c [cos ν, cos i sin ν, sin i sin ν], ν = 2π t / T, t from the March equinox (ν = 0 puts the
 // Sun on +x, as the seed assumes on 21 March), r_c = 1 AU, i = 23.4°, T one sidereal year.
 Eigen::Vector3d sun_circular_eci_m(double seconds_since_march_equinox, double period_s = kSiderealYearS,
@@ -97,8 +97,8 @@ struct SkyPosition {
 
 // Precise: ERFA Sun (apparent, GCRS) → ITRS by the IAU 2006/2000A rotation (eraC2t06a) → minus the
 // WGS-84 site → local NED. RA/Dec are geocentric apparent (true equator and equinox of date).
-// Almanac: the seed 000 Sun (T in UT1) with the IAU-82 GMST, geocentric (no parallax, 8.8″).
-// Astronomy Answers: seed 002 §3.3.
+// Almanac: the Nguyen Sun (T in UT1) with the IAU-82 GMST, geocentric (no parallax, 8.8″).
+// Astronomy Answers: Pillet, §3.3.
 SkyPosition sun_sky_position(const TimeScales& time, const Geodetic& site, SunModel model,
                              double xp_rad = 0.0, double yp_rad = 0.0);
 

@@ -91,7 +91,7 @@ double seconds_of_day(const CalendarDateTime& date) {
 }
 
 long julian_day_number(int year, int month, int day) {
-  // Seed 002 §3.3: a = (14 − month)/12, y = year + 4800 − a, m = month + 12a − 3,
+  // Pillet, §3.3: a = (14 − month)/12, y = year + 4800 − a, m = month + 12a − 3,
   // J = day + (153m + 2)/5 + 365y + y/4 − y/100 + y/400 − 32045, divisions rounding down.
   const long a = (14 - month) / 12;
   const long y = static_cast<long>(year) + 4800 - a;
@@ -295,7 +295,7 @@ double tai_minus_utc_s(const CalendarDateTime& utc) {
 }
 
 double tdb_minus_tt_seed_s(const JulianDate& jd_tt) {
-  // Seed 000 §3.7.2 (printed "35999.0.5034"): M⊕ ≈ 357.5277233° + 35 999.050 34° T_TT.
+  // Nguyen, §3.7.2 (printed "35999.0.5034"): M⊕ ≈ 357.5277233° + 35 999.050 34° T_TT.
   const double t = julian_centuries_since_j2000(jd_tt);
   const double m = (357.5277233 + 35999.05034 * t) * kDegToRad;
   return 0.001658 * std::sin(m) + 0.00001385 * std::sin(2.0 * m);

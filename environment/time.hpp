@@ -1,6 +1,6 @@
 #pragma once
 // Time: calendar ↔ Julian date, time scales (UTC, TAI, TT, TDB, UT1), sidereal time, equation of
-// time, ISO-8601. Seed 000 §3 and seed 002 §3.3. ERFA supplies what it does rigorously (the
+// time, ISO-8601. Nguyen, §3 and Pillet, §3.3. ERFA supplies what it does rigorously (the
 // leap-second table eraDat, TDB−TT eraDtdb, IAU 2006 GMST eraGmst06, Earth rotation angle
 // eraEra00); the calendar arithmetic and the seeds' approximations are implemented here.
 //
@@ -40,14 +40,14 @@ int days_in_month(int year, int month);                 // throws on a bad month
 void validate_calendar(const CalendarDateTime& date);   // throws invalid_argument naming the field
 double seconds_of_day(const CalendarDateTime& date);    // hour·3600 + minute·60 + second
 
-// Julian day number of the noon that starts the civil date (seed 002 §3.3 integer formula,
+// Julian day number of the noon that starts the civil date (Pillet, §3.3 integer formula,
 // Fliegel & Van Flandern; valid for every proleptic Gregorian date from −4800-03-01 on).
 long julian_day_number(int year, int month, int day);
 
 // General Gregorian → two-part JD: jd1 = JDN − 0.5 (midnight), jd2 = seconds_of_day / 86400.
 JulianDate julian_date(const CalendarDateTime& date);
 
-// Seed 000 §3.5 (Vallado Alg. 14), valid 1900-03-01 … 2100-02-28 only (throws outside):
+// Nguyen, §3.5 (Vallado Alg. 14), valid 1900-03-01 … 2100-02-28 only (throws outside):
 //   JD = 367·yr − INT(7(yr + INT((mo+9)/12))/4) + INT(275·mo/9) + d + 1 721 013.5
 //        + ((s/60 + min)/60 + h)/24
 // (the seed prints 172 013.5 and omits the /24 — see environment/test/time_test.cpp).
@@ -73,7 +73,7 @@ std::string format_iso8601(const CalendarDateTime& date, int second_decimals = 3
 // ---- time scales ----
 enum class TdbModel {
   kErfa,        // eraDtdb: Fairhead & Bretagnon series, geocentric, ≈ ns accuracy
-  kSeedTwoTerm  // seed 000 §3.7.2: TDB ≈ TT + 0.001658 sin M + 0.000 013 85 sin 2M (≈ 30 µs)
+  kSeedTwoTerm  // Nguyen, §3.7.2: TDB ≈ TT + 0.001658 sin M + 0.000 013 85 sin 2M (≈ 30 µs)
 };
 
 // One instant expressed in every scale the simulator needs.
@@ -100,7 +100,7 @@ TimeScales advance(const TimeScales& scales, double seconds, TdbModel tdb_model 
 
 double tai_minus_utc_s(const CalendarDateTime& utc);  // eraDat; throws before 1960
 double tdb_minus_tt_s(const JulianDate& jd_tt, const JulianDate& jd_ut1, TdbModel model);
-double tdb_minus_tt_seed_s(const JulianDate& jd_tt);  // seed 000 §3.7.2 two-term form
+double tdb_minus_tt_seed_s(const JulianDate& jd_tt);  // Nguyen, §3.7.2 two-term form
 
 // ---- Earth rotation ----
 // GMST, IAU 2006 (eraGmst06): needs UT1 and TT.
@@ -109,7 +109,7 @@ double gmst_iau2006_rad(const JulianDate& jd_ut1, const JulianDate& jd_tt);
 //   θ = 67 310.548 41 s + (876 600 h + 8 640 184.812 866 s) T + 0.093 104 T² − 6.2e−6 T³, T in UT1.
 double gmst_iau1982_rad(const JulianDate& jd_ut1);
 double earth_rotation_angle_rad(const JulianDate& jd_ut1);  // eraEra00
-// LST = GMST + λ (east longitude), seed 000 §3.2; result in [0, 2π).
+// LST = GMST + λ (east longitude), Nguyen, §3.2; result in [0, 2π).
 double local_sidereal_time_rad(double gmst_rad, double east_longitude_rad);
 
 // The equation of time lives in environment/sun.hpp (it is built on the Almanac Sun).

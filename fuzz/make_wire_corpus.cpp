@@ -1,6 +1,8 @@
 // Writes the seed corpus of wire_fuzz: samples of every topic type (messaging/testing/samples.hpp,
 // indices 0..17: every wheel count, LOS count, roster size and enum value) serialized by Fast DDS in
 // both byte orders, prefixed by the type byte wire_fuzz reads. Usage: make_wire_corpus DIR
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdio>

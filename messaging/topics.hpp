@@ -72,7 +72,7 @@ enum class DestinationOrder : std::uint8_t { kByReceptionTimestamp, kBySourceTim
 //   presentation INSTANCE, not coherent, not ordered; partition = ParticipantOptions::partition;
 //   transport priority 0; ownership strength 0; writer_data_lifecycle autodispose_unregistered true;
 //   reader_data_lifecycle both delays infinite; time_based_filter 0; user/topic/group data empty;
-//   data representation XCDR1 (the @final types interoperate only in XCDR1, see ../shared/DESIGN.md).
+//   data representation XCDR1 (the @final types interoperate only in XCDR1, see docs/REFERENCES.md).
 // Vendor-only knobs (set explicitly too): Fast DDS publish mode SYNCHRONOUS, data sharing OFF,
 // memory policy PREALLOCATED_WITH_REALLOC; Cyclone writer batching off (the default; not a QoS).
 struct QosProfile {
@@ -101,7 +101,7 @@ inline constexpr std::int32_t kMaxInstances = 1024;
 
 // Lockstep data (vehicle state, LOS, targets): reliable, only live data, a few ticks of slack per
 // instance. Heartbeat 20 ms instead of Fast DDS's 3 s so a lost sample is repaired within a tick or two
-// (../shared/DESIGN.md: Fast DDS stalls under loss with the default).
+// (docs/REFERENCES.md: Fast DDS stalls under loss with the default).
 inline constexpr QosProfile kStateQos{
     "state", Reliability::kReliable, 100'000'000, Durability::kVolatile, HistoryKind::kKeepLast, 8,
     8 * kMaxInstances, kMaxInstances, 8, LivelinessKind::kAutomatic, kInfinite, kInfinite, 0, kInfinite,
@@ -109,7 +109,7 @@ inline constexpr QosProfile kStateQos{
 
 // The lockstep data of a formation (vehicle states, group targets): reliable and TRANSIENT-LOCAL, so
 // a sample written before the reader's side of the match completed is still delivered when it does
-// (a volatile sample written just after a match can be lost, ../shared/DESIGN.md); keep-last 16 per
+// (a volatile sample written just after a match can be lost, docs/REFERENCES.md); keep-last 16 per
 // instance. The lockstep keeps at most two samples per instance in flight, so 16 leaves room for a
 // few forged samples of the same key (rejected by validation) without evicting a genuine one. At
 // most 64 instances: 32 vehicles plus room for samples naming unknown ids (rejected, counted).

@@ -6,7 +6,7 @@
 // Every type is trivially copyable and has a fixed size: ids are BoundedString, the wheel speeds a
 // BoundedVector, so taking or writing a sample never allocates.
 //
-// Quaternions are [q1 q2 q3 q4]: vector part first, scalar q4 last (seed 001, docs/ARCHITECTURE.md).
+// Quaternions are [q1 q2 q3 q4]: vector part first, scalar q4 last (Santos, docs/ARCHITECTURE.md).
 
 #include <array>
 #include <cstddef>

@@ -33,7 +33,7 @@ std::string_view to_string(RejectReason r) noexcept;
 // ten orders of magnitude inside the bound, even from producers that normalise only every few steps.
 // The bound still rejects an unnormalised or corrupted quaternion ([1 1 1 1], a scaled copy, a flipped
 // exponent bit), and a norm error of 1e-6 means an attitude matrix orthogonal to ~2e-6 (0.4 arcsec),
-// far below the 0.1 deg sensors of seed 001, so nothing a model could notice is let through.
+// far below the 0.1 deg sensors of Santos, so nothing a model could notice is let through.
 inline constexpr double kUnitNormTolerance = 1e-6;
 
 // A writer process admitted to a run: samples whose header.source_id is `id` must carry `nonce`.

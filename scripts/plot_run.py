@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots of a formsim run, from its telemetry CSV files (like the figures of seed 001).
+"""Plots of a formsim run, from its telemetry CSV files (like the figures of Santos).
 
 usage: plot_run.py OUT_DIR
 

@@ -618,13 +618,13 @@ std::vector<VehicleId> Scenario::vehicle_ids() const {
 
 Scenario load_scenario(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path, 0, "", "no such scenario file");
-  const TomlDocument doc = TomlDocument::from_file(path);
-  return read(doc, path);
+  TomlDocument doc = TomlDocument::from_file(path);
+  return doc.read_unknown_keys_first([&](const TomlDocument& d) { return read(d, path); });
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& name) {
-  const TomlDocument doc = TomlDocument::from_string(text, name);
-  return read(doc, name);
+  TomlDocument doc = TomlDocument::from_string(text, name);
+  return doc.read_unknown_keys_first([&](const TomlDocument& d) { return read(d, name); });
 }
 
 SunEphemeris::SunEphemeris(const Scenario& scenario)

@@ -2,7 +2,7 @@
 // A scenario: everything a run needs, read from one TOML file (format: scenarios/README.md).
 //
 // load_scenario() reads the file through sim/toml_reader.hpp, so every error names file:line, the
-// key path and the problem; keys no reader asked for are rejected. Defaults are seed 001's values
+// key path and the problem; keys no reader asked for are rejected. Defaults are Santos's values
 // (§II Tables 1–3, §III inertia and orbit, §VIII filter settings), so a scenario states only what
 // differs from the paper. The result is a plain value: the nodes (sim/node.hpp) copy what they
 // need from it and never share it.
@@ -28,7 +28,7 @@ using VehicleId = std::uint32_t;
 enum class SunModel {
   kFixed,     // §VIII: 1 AU on ECI +x ("21 March"), constant
   kCircular,  // §III eq. 12: circular 1 AU orbit inclined 23.4°, ν = 0 at sun_equinox_utc
-  kAlmanac,   // seed 000 §4.2 low-precision Sun (mean equator of date, taken as ECI)
+  kAlmanac,   // Nguyen, §4.2 low-precision Sun (mean equator of date, taken as ECI)
   kPrecise,   // ERFA eraEpv00, apparent, GCRS
 };
 // Shadow test of the Sun sensor (vehicle/sensors.hpp ShadowModel).

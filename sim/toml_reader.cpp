@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +118,8 @@ int TableReader::line_of(const std::string& key) const {
 }
 
 void TableReader::fail(const std::string& key, const std::string& problem) const {
+  doc_->failed_table_ = table_;
+  doc_->failed_key_ = key;
   throw ScenarioError(doc_->file(), line_of(key), key.empty() ? path_ : key_path(key), problem);
 }
 
@@ -260,13 +263,42 @@ std::vector<TableReader> TableReader::tables(const std::string& key) const {
   return out;
 }
 
+namespace {
+// Levenshtein distance, stopping early: only distances up to `limit` matter.
+std::size_t edit_distance(const std::string& a, const std::string& b, std::size_t limit) {
+  if (a.size() > b.size() + limit || b.size() > a.size() + limit) return limit + 1;
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
 void TableReader::reject_unknown_keys() const {
   for (const auto& [k, v] : *table_) {
     const std::string key(k.str());
-    if (!used_->count(key)) {
-      throw ScenarioError(doc_->file(), static_cast<int>(v.source().begin.line), key_path(key),
-                          "unknown key (check the spelling; see scenarios/README.md for the format)");
+    if (used_->count(key)) continue;
+    std::string hint = "check the spelling; see";
+    if (key.size() <= 64) {  // a suggestion for what could be a typo, not for any long string
+      const std::size_t limit = std::max<std::size_t>(1, key.size() / 3);
+      std::size_t best = limit + 1;
+      for (const std::string& known : *used_) {
+        const std::size_t d = edit_distance(key, known, limit);
+        if (d < best) best = d, hint = "did you mean " + known + "? See";
+      }
     }
+    ScenarioError e(doc_->file(), static_cast<int>(v.source().begin.line), key_path(key),
+                    "unknown key (" + hint + " scenarios/README.md for the format)");
+    e.unknown_key_ = true;
+    throw e;
   }
 }
 
@@ -299,5 +331,13 @@ TomlDocument TomlDocument::from_string(const std::string& text, const std::strin
 }
 
 TableReader TomlDocument::root() const { return TableReader(*this, *table_, ""); }
+
+bool TomlDocument::erase_failed_key() {
+  if (!failed_table_ || failed_key_.empty() || !failed_table_->contains(failed_key_)) return false;
+  // The tables are this document's own (table_ owns them all); readers hold them as const.
+  const_cast<toml::table*>(failed_table_)->erase(failed_key_);
+  failed_table_ = nullptr;
+  return true;
+}
 
 }  // namespace formsim::sim

@@ -46,8 +46,11 @@ class ScenarioError : public std::runtime_error {
   const std::string& key() const { return key_; }
   const std::string& problem() const { return problem_; }
   int line() const { return line_; }
+  bool unknown_key() const { return unknown_key_; }  // thrown by TableReader::reject_unknown_keys
 
  private:
+  friend class TableReader;
+  bool unknown_key_ = false;
   std::string file_;
   std::string key_;
   std::string problem_;
@@ -84,7 +87,8 @@ class TableReader {
 
   // Errors located at this table or one of its keys.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
-  // Reports the first key of this table that no accessor asked for.
+  // Reports the first key of this table that no accessor asked for, with the nearest key that was
+  // asked for when one is close ("did you mean duration_s?").
   void reject_unknown_keys() const;
 
   const std::string& path() const { return path_; }
@@ -104,6 +108,14 @@ class TableReader {
 // ScenarioError with the line.
 class TomlDocument {
  public:
+  // Runs `read` (a reader that ends each table with reject_unknown_keys) so that a misspelt key is
+  // reported before any other problem: when `read` fails on a key's value, that key is left out and
+  // `read` runs again, until it succeeds, fails where nothing can be left out, or meets an unknown key
+  // — which is then the error; otherwise the first error is. (A typo `duraton_s` used to surface as
+  // "steady_state_start_s: must be before duration_s", about the key whose default it left.)
+  template <class Read>
+  auto read_unknown_keys_first(Read&& read) -> decltype(read(*this));
+
   static TomlDocument from_file(const std::string& path, const TomlLimits& limits = {});
   static TomlDocument from_string(const std::string& text, const std::string& name, const TomlLimits& limits = {});
   ~TomlDocument();
@@ -114,9 +126,31 @@ class TomlDocument {
   const std::string& file() const { return file_; }
 
  private:
+  friend class TableReader;
   TomlDocument(std::unique_ptr<toml::table> table, std::string file);
+  // Removes the key the last TableReader::fail named; false when there is none to remove.
+  bool erase_failed_key();
   std::unique_ptr<toml::table> table_;
   std::string file_;
+  mutable const toml::table* failed_table_ = nullptr;
+  mutable std::string failed_key_;
 };
+
+template <class Read>
+auto TomlDocument::read_unknown_keys_first(Read&& read) -> decltype(read(*this)) {
+  std::optional<ScenarioError> first;
+  for (int pass = 0; pass < 256; ++pass) {  // each pass removes one key; 256 bounds a pathological file
+    try {
+      auto result = read(*this);
+      if (!first) return result;
+      break;
+    } catch (const ScenarioError& e) {
+      if (e.unknown_key()) throw;
+      if (!first) first = e;
+      if (!erase_failed_key()) break;
+    }
+  }
+  throw *first;
+}
 
 }  // namespace formsim::sim

@@ -29,7 +29,7 @@ endfunction()
 formsim_formation_test(formation_hash_fastdds_cyclonedds_mixed_inprocess 240 hashes)
 
 # Each strategy converges, over DDS as in process (same hash). Limits: final largest pairwise angle
-# and every vehicle's final target error below 0.05 deg, five times seed 001's MEKF attitude
+# and every vehicle's final target error below 0.05 deg, five times Santos's MEKF attitude
 # estimation RMS from a good start (0.0094 deg, §VIII): a vehicle cannot point better than it
 # knows its attitude, and the paper's figures end at that noise floor (measured here 0.005-0.017
 # deg and 0.001-0.013 deg). Alignment (every pair < 1 deg for good) before the stated time, a

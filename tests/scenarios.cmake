@@ -1,4 +1,4 @@
-# Scenario tests (label: scenario): the scenarios/*.toml files of seed 001 §VIII run in process and
+# Scenario tests (label: scenario): the scenarios/*.toml files of Santos, §VIII run in process and
 # checked against the paper's figures (scenario_figures_test), and `formsim run` end to end
 # (run_cli_test: files, hashes, Monte Carlo, malformed scenarios in tests/scenarios/bad/). The whole
 # set runs in ~30 s of CPU.

@@ -1,5 +1,5 @@
 #pragma once
-// Attitude maths in the convention of seed 001 (Shuster/Markley), written once for all of formsim.
+// Attitude maths in the convention of Santos (Shuster/Markley), written once for all of formsim.
 //
 //   q̄ = [q1 q2 q3 q4]ᵀ = [qᵀ q4]ᵀ, vector part first, scalar last.
 //   A(q̄) = (q4² − |q|²) I + 2 q qᵀ − 2 q4 [q×]   maps reference-frame components to body components.
@@ -89,7 +89,7 @@ double angle_between(const Quaternion& p, const Quaternion& q);
 Quaternion slerp(const Quaternion& p, const Quaternion& q, double t);
 
 // The smallest rotation q̄ with A(q̄) from = to (unit vectors; exact to machine precision,
-// unlike the worked example of seed 002 §4.1). Antiparallel vectors get a half turn about an
+// unlike the worked example of Pillet, §4.1). Antiparallel vectors get a half turn about an
 // axis perpendicular to `from`.
 Quaternion rotation_between(const Vec3& from, const Vec3& to);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Focal-plane detector (FPD) that sees other vehicles' beacons, seed 001 §VI "The Sensor Model"
+// Focal-plane detector (FPD) that sees other vehicles' beacons, Santos, §VI "The Sensor Model"
 // (eq. 56–61, after ref. [15] and Cheng, Crassidis & Markley, "Attitude estimation for large
 // field-of-view sensors", J. Astronaut. Sci. 54, 2006). Sensor axes: boresight +z, focal length 1.
 //
@@ -82,7 +82,7 @@ class BeaconSensor {
   // vehicle itself can compute — in the axes of the head that took it.
   BeaconReading measure(const Vec3& los_body, std::uint32_t target_vehicle);
 
-  // Every target in order (ascending vehicle id, as DESIGN.md orders same-tick data; throws
+  // Every target in order (ascending vehicle id, as docs/REFERENCES.md orders same-tick data; throws
   // std::invalid_argument otherwise): LOS = (r_target − r_self)/‖·‖ in body axes; appends a
   // reading for each target some head sees. `out` is cleared first; its capacity is reused.
   void measure_all(const Quaternion& q_body_eci, const Vec3& r_eci_m, const std::vector<BeaconTarget>& targets,

@@ -1,5 +1,5 @@
 #pragma once
-// LQR attitude regulator with a cached gain (seed 001 §V): u = u_trim − K x, x from
+// LQR attitude regulator with a cached gain (Santos, §V): u = u_trim − K x, x from
 // vehicle/linearization.hpp. The gain is recomputed (CARE, vehicle/care.hpp) only by relinearize();
 // control() does no allocation.
 //

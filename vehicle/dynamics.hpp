@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body attitude dynamics with reaction wheels and the vehicle's orbit (seed 001 §III).
+// Rigid-body attitude dynamics with reaction wheels and the vehicle's orbit (Santos, §III).
 //
 // Frames and units: q_body_eci in the convention of vehicle/attitude.hpp; ω = w_body_rad_s the body
 // rate relative to ECI in body axes; wheel speeds s_i (rad/s) relative to the body about the unit
@@ -48,9 +48,9 @@ namespace formsim::vehicle {
 
 // Solid cylinder of uniform density, symmetry axis along body z: diag(m(3r²+h²)/12, same, m r²/2).
 Mat3 solid_cylinder_inertia(double mass_kg, double radius_m, double height_m);
-// The seed-001 vehicle: cylinder r = 0.4 m, h = 1 m, m = 150 kg → diag(18.5, 18.5, 12) kg·m².
+// The Santos vehicle: cylinder r = 0.4 m, h = 1 m, m = 150 kg → diag(18.5, 18.5, 12) kg·m².
 Mat3 default_inertia();
-// Three wheels along body x, y, z (seed 001 Fig. 14 uses three wheel speeds).
+// Three wheels along body x, y, z (Santos, Fig. 14 uses three wheel speeds).
 WheelAxes orthogonal_wheel_axes();
 // Four wheels: body x, y, z and a skew wheel along (1, 1, 1)/√3 (the "set of four" of §II).
 WheelAxes four_wheel_axes();
@@ -71,7 +71,7 @@ struct DynamicsState {
   Quaternion q_body_eci;
   Vec3 w_body_rad_s = Vec3::Zero();
   WheelVector wheel_speed_rad_s;                 // s_i relative to the body, size = wheel count
-  Vec3 r_eci_m = Vec3(0.0, 9.4e6, 0.0);          // seed 001 §VIII initial orbit (the same as
+  Vec3 r_eci_m = Vec3(0.0, 9.4e6, 0.0);          // Santos, §VIII initial orbit (the same as
   Vec3 v_eci_m_s = Vec3(6400.0, 0.0, 0.0);       // environment::seed001_initial_state())
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Linear attitude model for the LQR, seed 001 §V eq. 44–55, in a consistent multiplicative form.
+// Linear attitude model for the LQR, Santos, §V eq. 44–55, in a consistent multiplicative form.
 //
 // State x = [δq; Δω] (6): δq = vector part of δq̄ = q̄ ⊗ q̄_ref⁻¹ (sign with δq4 ≥ 0; ≈ half the
 // error rotation vector, body axes), Δω = ω − ω_sp (rad/s, body axes).
@@ -38,7 +38,7 @@ using InputMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxWheelCoun
 using GainMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxWheelCount, 6>;
 using ControlVector = WheelVector;
 
-// What the controller knows of the vehicle (defaults: seed 001 §II–III).
+// What the controller knows of the vehicle (defaults: Santos, §II–III).
 struct ControlPlantModel {
   Mat3 inertia_kg_m2 = Vec3(18.5, 18.5, 12.0).asDiagonal();  // I, body axes, symmetric positive definite
   WheelAxes wheel_axes_body = WheelAxes::Identity(3, 3);      // W^a: three wheels along x, y, z

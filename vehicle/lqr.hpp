@@ -1,5 +1,5 @@
 #pragma once
-// Infinite-horizon LQR (seed 001 eq. 51–53): minimise J = ∫ xᵀQx + uᵀRu dt for ẋ = Ax + Bu;
+// Infinite-horizon LQR (Santos, eq. 51–53): minimise J = ∫ xᵀQx + uᵀRu dt for ẋ = Ax + Bu;
 // u = −Kx with K = R⁻¹BᵀP, P from the CARE (vehicle/care.hpp).
 #include <Eigen/Core>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Multiplicative EKF for attitude and gyro drift, seed 001 §IV eq. 25–43.
+// Multiplicative EKF for attitude and gyro drift, Santos, §IV eq. 25–43.
 //
 // Attitude q̄ = δq̄(a) ⊗ q̄_ref (eq. 26), q̄_ref = q_body_eci held by the filter; the error state is
 // x* = [a; μ] (a rad, body axes; μ rad/s). After every update the error is moved into q̄_ref and a is

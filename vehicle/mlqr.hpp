@@ -1,5 +1,5 @@
 #pragma once
-// Modified LQR (MLQR), seed 001 §V: the manoeuvre supervisor (vehicle/supervisor.hpp) sets the
+// Modified LQR (MLQR), Santos, §V: the manoeuvre supervisor (vehicle/supervisor.hpp) sets the
 // references, the regulator (vehicle/controller.hpp) holds a cached gain that is recomputed by a
 // CARE only when the supervisor flags a new linearisation point (ω_ref,1 or (ω_w)_ref).
 //

@@ -64,7 +64,7 @@ QMethodResult QMethodObserver::update(const VectorObservation* observations, std
   QMethodResult result = q_method(observations, count);
   if (!result.valid) return result;
   if (has_estimate_ && (result.q_body_ref.coeffs() - previous_.coeffs()).norm() > parameters_.sign_threshold) {
-    result.q_body_ref = result.q_body_ref.negated();  // seed 001 §IV sign supervision
+    result.q_body_ref = result.q_body_ref.negated();  // Santos, §IV sign supervision
     ++sign_flips_;
   }
   previous_ = result.q_body_ref;

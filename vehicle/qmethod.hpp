@@ -1,5 +1,5 @@
 #pragma once
-// Davenport's q-method for Wahba's problem, seed 001 eq. 19–23.
+// Davenport's q-method for Wahba's problem, Santos, eq. 19–23.
 //
 //   L(A) = ½ Σ a_i |b_i − A r_i|²                                   (eq. 19)
 //   B = Σ a_i b_i r_iᵀ,  z = Σ a_i b_i × r_i
@@ -24,7 +24,7 @@ struct VectorObservation {
 };
 
 enum class WahbaWeighting {
-  kInverseSigma,     // a_i = 1/σ_i, seed 001 §IV
+  kInverseSigma,     // a_i = 1/σ_i, Santos, §IV
   kInverseVariance,  // a_i = 1/σ_i², the maximum-likelihood weight (QUEST)
 };
 
@@ -46,7 +46,7 @@ struct QMethodResult {
 QMethodResult q_method(const Mat4& k, double weight_sum);
 QMethodResult q_method(const VectorObservation* observations, std::size_t count);
 
-// Sign supervision of seed 001 §IV: if ‖q̄_k − q̄_{k−1}‖ > threshold, use −q̄_k. Both signs are the
+// Sign supervision of Santos, §IV: if ‖q̄_k − q̄_{k−1}‖ > threshold, use −q̄_k. Both signs are the
 // same attitude; the supervision makes the output sequence continuous. ‖q̄ − p̄‖² = 2 − 2 q̄·p̄,
 // so the default threshold √2 flips exactly when q̄·p̄ < 0.
 struct QMethodObserverParameters {

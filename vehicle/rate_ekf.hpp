@@ -1,5 +1,5 @@
 #pragma once
-// EKF for the body angular rate, seed 001 §IV eq. 24.
+// EKF for the body angular rate, Santos, §IV eq. 24.
 //
 // State ω (rad/s, body axes). Euler's equation (eq. 18) discretised with forward Euler (eq. 24):
 //   ω_{k+1} = ω_k + Δt I⁻¹ (M − W^a M^w − ω_k × (I ω_k + h_r))

@@ -1,5 +1,5 @@
 #pragma once
-// Attitude and position sensor models of seed 001 §II (eq. 1–4, 9) with the Table 3 (§VIII) noise
+// Attitude and position sensor models of Santos, §II (eq. 1–4, 9) with the Table 3 (§VIII) noise
 // levels as defaults. Each sensor owns its random stream (Rng::for_stream(seed, vehicle, source))
 // and produces the reading structs of vehicle/measurements.hpp. A sensor draws the same count of
 // random numbers, in the order stated below, on every call, whether or not it has data, so each
@@ -17,7 +17,7 @@ namespace formsim::vehicle {
 
 // ---- Sun sensor (eq. 1): m̂ = m + n_ss, n_ss ~ N(0, σ_ss² I₂) ----
 // No data in the Earth's shadow. The plant decides "in shadow" with environment/eclipse.hpp:
-// kCylindrical is seed 001's occultation test (eq. 11, point Sun, cylindrical shadow, the default);
+// kCylindrical is Santos's occultation test (eq. 11, point Sun, cylindrical shadow, the default);
 // kConical uses the visible fraction of the solar disk and needs at least min_sun_fraction.
 enum class ShadowModel { kCylindrical, kConical };
 

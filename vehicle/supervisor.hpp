@@ -1,5 +1,5 @@
 #pragma once
-// Manoeuvre supervisor of the MLQR, seed 001 §V (pseudo-code "sets_ref"), reconstructed.
+// Manoeuvre supervisor of the MLQR, Santos, §V (pseudo-code "sets_ref"), reconstructed.
 //
 // The printed pseudo-code is garbled; its intent, as implemented here, per tick:
 //   q̄_rot = q̄_est ⊗ q̄_target⁻¹,  δθ₁ = 2 arccos|q_rot,4|                  (error to the target)

@@ -1,5 +1,5 @@
 #pragma once
-// Attitude thrusters, seed 001 §II eq. 8 and Table 2: M = T × b. Six thrusters, one pair per body
+// Attitude thrusters, Santos, §II eq. 8 and Table 2: M = T × b. Six thrusters, one pair per body
 // axis, fire as pure couples, so the model works in torque per body axis (N·m) and exerts no net
 // force on the orbit (the paper neglects it too). |M_axis| ≤ M_max = T_max b = 0.5 N·m.
 //

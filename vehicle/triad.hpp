@@ -1,5 +1,5 @@
 #pragma once
-// TRIAD, seed 001 eq. 82–84: the attitude matrix from two vector pairs.
+// TRIAD, Santos, eq. 82–84: the attitude matrix from two vector pairs.
 //
 //   M_c = [c1, c1×c2/‖c1×c2‖, c1×(c1×c2)/‖c1×(c1×c2)‖],  M_d likewise from d1, d2,  A = M_c M_dᵀ.
 //

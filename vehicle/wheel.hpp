@@ -1,5 +1,5 @@
 #pragma once
-// Reaction-wheel actuator: the two-phase induction motor of seed 001 §II (eq. 5–7, Table 1), the
+// Reaction-wheel actuator: the two-phase induction motor of Santos, §II (eq. 5–7, Table 1), the
 // driver that turns a commanded wheel torque into a duty cycle, and an ideal-wheel alternative.
 //
 // Sign convention: a wheel's speed s (rad/s) is its spin relative to the body about its unit axis

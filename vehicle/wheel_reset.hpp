@@ -1,5 +1,5 @@
 #pragma once
-// Wheel reset with thruster compensation, seed 001 §V "Wheel reset operation".
+// Wheel reset with thruster compensation, Santos, §V "Wheel reset operation".
 //
 // Each wheel is driven to rest by M^c = −K_w ω_w with K_w = I^w/τ, so on an ideal wheel
 // (ω̇_w = M^c/I^w) ω_w decays as exp(−t/τ): a pole at −1/τ, τ = 40 s in the paper. The thrusters

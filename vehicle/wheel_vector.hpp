@@ -1,5 +1,5 @@
 #pragma once
-// Fixed-capacity vectors for a vehicle's reaction wheels (3 or 4 in seed 001; 0..kMaxWheelCount).
+// Fixed-capacity vectors for a vehicle's reaction wheels (3 or 4 in Santos; 0..kMaxWheelCount).
 // Eigen's fixed maximum size keeps them on the stack: no heap allocation in any step.
 // vehicle/linearization.hpp declares the same two aliases (identical types, so both headers can be
 // included together); this header is the one the sensor/estimator contract includes.

@@ -240,7 +240,7 @@ void run_time(const TimeOptions& o) {
   j["tai_minus_utc_s"] = t.tai_minus_utc_s;
   j["tt_minus_tai_s"] = env::kTtMinusTaiS;
   j["tdb_minus_tt_s"] = env::seconds_between(t.jd_tdb, t.jd_tt);
-  j["tdb_model"] = o.tdb == "seed" ? "seed 000 two-term" : "ERFA eraDtdb";
+  j["tdb_model"] = o.tdb == "seed" ? "Nguyen two-term" : "ERFA eraDtdb";
   j["dut1_s"] = t.dut1_s;
   j["gmst_rad"] = env::gmst_iau2006_rad(t.jd_ut1, t.jd_tt);
   j["gmst_deg"] = env::gmst_iau2006_rad(t.jd_ut1, t.jd_tt) * kRadToDeg;
@@ -283,21 +283,21 @@ void run_site(const SiteOptions& o) {
   j["r_ecef_km"] = vec(r, 1e-3);
   j["geocentric_lat_deg"] = std::atan2(r.z(), std::hypot(r.x(), r.y())) * kRadToDeg;
   j["radius_km"] = r.norm() * 1e-3;
-  j["ellipsoid"] = o.ellipsoid == "seed" ? "seed 000 (a = 6378.1363 km, e = 0.081819221456)" : "WGS-84";
+  j["ellipsoid"] = o.ellipsoid == "seed" ? "Nguyen (a = 6378.1363 km, e = 0.081819221456)" : "WGS-84";
   emit(j, o.text);
 }
 
 void add_site(CLI::App* env_cmd) {
   auto o = std::make_shared<SiteOptions>();
-  CLI::App* cmd = env_cmd->add_subcommand("site", "ECEF site vector of a geodetic position (seed 000 §2.4)");
+  CLI::App* cmd = env_cmd->add_subcommand("site", "ECEF site vector of a geodetic position (Nguyen, §2.4)");
   add_lat(cmd, o->lat, "Geodetic latitude, degrees, north positive")->required();
   add_lon(cmd, o->lon)->required();
   cmd->add_option("--height-km", o->height_km, "Height above the ellipsoid, km (default 0)")
       ->check(in_range(-6000.0, 1e6, "height", "km"));
-  cmd->add_option("--ellipsoid", o->ellipsoid, "wgs84 (default) or seed (R = 6378.1363 km, seed 000)")
+  cmd->add_option("--ellipsoid", o->ellipsoid, "wgs84 (default) or seed (R = 6378.1363 km, Nguyen)")
       ->check(CLI::IsMember({"wgs84", "seed"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 Toronto): formsim env site --lat 43.6532 --lon -79.2832 --height-km 0.076 --ellipsoid seed");
+  cmd->footer("Example (Nguyen, §2.4, Toronto): formsim env site --lat 43.6532 --lon -79.2832 --height-km 0.076 --ellipsoid seed");
   cmd->callback([o] { run_site(*o); });
 }
 
@@ -315,7 +315,7 @@ void run_sun(const SunOptions& o) {
   Eigen::Vector3d unit;
   double distance_au = 0.0;
   if (o.model == "almanac") {
-    const env::SunAlmanac s = env::sun_almanac(t.jd_ut1);  // seed 000 §4.2: T in UT1
+    const env::SunAlmanac s = env::sun_almanac(t.jd_ut1);  // Nguyen, §4.2: T in UT1
     unit = o.frame == "mod" ? s.unit_mod : Eigen::Vector3d(env::mod_from_gcrs(t.jd_tt).transpose() * s.unit_mod);
     distance_au = s.distance_au;
   } else {
@@ -329,7 +329,7 @@ void run_sun(const SunOptions& o) {
   j["position_km"] = vec(unit, distance_au * env::kAstronomicalUnitM * 1e-3);
   j["ra_deg"] = env::wrap_two_pi(std::atan2(unit.y(), unit.x())) * kRadToDeg;
   j["dec_deg"] = std::asin(unit.z()) * kRadToDeg;
-  j["model"] = o.model == "almanac" ? "almanac (seed 000 §4.2)" : "precise (ERFA eraEpv00, apparent)";
+  j["model"] = o.model == "almanac" ? "almanac (Nguyen, §4.2)" : "precise (ERFA eraEpv00, apparent)";
   j["frame"] = o.frame == "mod" ? "MOD (mean equator and equinox of date)" : "GCRS";
   emit(j, o.text);
 }
@@ -339,12 +339,12 @@ void add_sun(CLI::App* env_cmd) {
   CLI::App* cmd = env_cmd->add_subcommand("sun", "Earth-to-Sun direction and distance");
   add_utc(cmd, o->utc)->required();
   add_dut1(cmd, o->dut1);
-  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (seed 000, 0.01 deg)")
+  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (Nguyen, 0.01 deg)")
       ->check(CLI::IsMember({"precise", "almanac"}));
   cmd->add_option("--frame", o->frame, "gcrs (default) or mod (mean of date, the Almanac's own)")
       ->check(CLI::IsMember({"gcrs", "mod"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 §4.3): formsim env sun --utc 2006-04-02T00:00:00 --model almanac --frame mod");
+  cmd->footer("Example (Nguyen, §4.3): formsim env sun --utc 2006-04-02T00:00:00 --model almanac --frame mod");
   cmd->callback([o] { run_sun(*o); });
 }
 
@@ -390,10 +390,10 @@ void add_altaz(CLI::App* env_cmd) {
   cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (default 0)")
       ->check(in_range(-1.0, 1e5, "height", "km"));
   cmd->add_option("--model", o->model,
-                  "precise (ERFA, default), almanac (seed 000 + IAU-82 GMST) or answers (seed 002 §3.3)")
+                  "precise (ERFA, default), almanac (Nguyen + IAU-82 GMST) or answers (Pillet, §3.3)")
       ->check(CLI::IsMember({"precise", "almanac", "answers"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 002, Tallinn): formsim env sun-altaz --utc 2017-05-11T18:00:00 --lat 59.395884 --lon 24.671431");
+  cmd->footer("Example (Pillet, Tallinn): formsim env sun-altaz --utc 2017-05-11T18:00:00 --lat 59.395884 --lon 24.671431");
   cmd->callback([o] { run_altaz(*o); });
 }
 
@@ -474,7 +474,7 @@ void run_moon(const MoonOptions& o) {
   j["illuminated_percent_seed"] = phase.illuminated_percent_seed;
   j["sun_moon_earth_angle_deg"] = phase.sun_moon_earth_angle_rad * kRadToDeg;
   j["phase_name"] = env::to_string(phase.name);
-  j["model"] = o.model == "almanac" ? "almanac (seed 000 §5.2, corrected)" : "precise (ERFA eraMoon98)";
+  j["model"] = o.model == "almanac" ? "almanac (Nguyen, §5.2, corrected)" : "precise (ERFA eraMoon98)";
   j["frame"] = o.frame == "mod" ? "MOD (mean equator and equinox of date)" : "GCRS";
   j["conventions"] = "phase_angle = ecliptic longitude Moon - Sun (0 new, 90 first quarter); "
                      "illuminated_percent = 100 (1 + cos i)/2, i = Sun-Moon-Earth angle; "
@@ -487,12 +487,12 @@ void add_moon(CLI::App* env_cmd) {
   CLI::App* cmd = env_cmd->add_subcommand("moon", "Earth-to-Moon vector, distance and phase");
   add_utc(cmd, o->utc)->required();
   add_dut1(cmd, o->dut1);
-  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (seed 000, 0.3 deg)")
+  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (Nguyen, 0.3 deg)")
       ->check(CLI::IsMember({"precise", "almanac"}));
   cmd->add_option("--frame", o->frame, "gcrs (default) or mod (mean of date, the Almanac's own)")
       ->check(CLI::IsMember({"gcrs", "mod"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 §5.3): formsim env moon --utc 2020-04-03T00:00:00 --model almanac");
+  cmd->footer("Example (Nguyen, §5.3): formsim env moon --utc 2020-04-03T00:00:00 --model almanac");
   cmd->callback([o] { run_moon(*o); });
 }
 
@@ -627,7 +627,7 @@ void add_eclipse(CLI::App* env_cmd) {
   add_common(cmd, *o);
   cmd->footer(
       "in_shadow: some of the solar disk is hidden (penumbra, umbra or antumbra); occulted_seed001: the\n"
-      "seed-001 eq. 11 point-Sun test. Example: formsim env eclipse --utc 2022-03-20T12:00:00 --r-eci-km=-7000,0,0");
+      "Santos, eq. 11 point-Sun test. Example: formsim env eclipse --utc 2022-03-20T12:00:00 --r-eci-km=-7000,0,0");
   cmd->callback([o] { run_eclipse(*o); });
 }
 
@@ -724,7 +724,7 @@ void run_orbit(const OrbitOptions& o) {
     j["steps"] = steps;
     j["final"] = describe(s1, gravity);
   }
-  j["gravity"] = o.j2 ? "point mass + J2 (z = figure axis)" : "point mass (seed 001 eq. 10)";
+  j["gravity"] = o.j2 ? "point mass + J2 (z = figure axis)" : "point mass (Santos, eq. 10)";
   j["frame"] = "ECI (GCRS), km and km/s";
   emit(j, o.text);
 }
@@ -732,7 +732,7 @@ void run_orbit(const OrbitOptions& o) {
 void add_orbit(CLI::App* env_cmd) {
   auto o = std::make_shared<OrbitOptions>();
   CLI::App* cmd = env_cmd->add_subcommand(
-      "orbit", "Elements <-> state and propagation (default state: seed 001, r = [0, 9400, 0] km, v = [6.4, 0, 0] km/s)");
+      "orbit", "Elements <-> state and propagation (default state: Santos, r = [0, 9400, 0] km, v = [6.4, 0, 0] km/s)");
   cmd->add_option("--r-eci-km", o->r_km, "ECI position, km: X,Y,Z (write --r-eci-km=-7000,0,0 when X < 0)");
   cmd->add_option("--v-eci-km-s", o->v_km_s, "ECI velocity, km/s: X,Y,Z");
   cmd->add_option("--elements", o->elements, "a_km,e,i_deg,raan_deg,argp_deg,nu_deg instead of a state");
@@ -743,7 +743,7 @@ void add_orbit(CLI::App* env_cmd) {
   cmd->add_flag("--j2", o->j2, "Add the J2 zonal term (rk4 and adaptive)");
   cmd->add_option("--step-s", o->step_s, "RK4 step, s (default 10)")->check(in_range(1e-3, 1e5, "step", "s"));
   add_common(cmd, *o);
-  cmd->footer("Example: formsim env orbit --dt-s 8625.494 (one period of the seed-001 orbit)");
+  cmd->footer("Example: formsim env orbit --dt-s 8625.494 (one period of the Santos orbit)");
   cmd->callback([o] { run_orbit(*o); });
 }
 

@@ -8,7 +8,7 @@
 //
 // Handshake (on by default): a receiver announces READY on the status topic once its reader matched
 // the expected writers; a publisher waits until its writer matched the expected readers AND that many
-// probes said READY. Even then a sample written just after a match can be lost (../shared/DESIGN.md),
+// probes said READY. Even then a sample written just after a match can be lost (docs/REFERENCES.md),
 // so the publisher repeats a "sync" sample (source id "formsim-probe-sync", not printed or counted)
 // until every receiver announced RUNNING, which a receiver does on its first sync sample. Only then
 // are the real samples written: none is lost, whichever process starts first.

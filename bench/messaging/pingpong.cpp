@@ -135,7 +135,7 @@ int run_ping(const Config& c) {
   std::int64_t tick = 0;
 
   // One round trip: write tick k, wait for the target of tick k. Warm-up round trips are repeated
-  // until they come back (the first samples after a match may be lost, ../shared/DESIGN.md).
+  // until they come back (the first samples after a match may be lost, docs/REFERENCES.md).
   auto round_trip = [&](bool measure) {
     for (;;) {
       state.header.tick = tick;

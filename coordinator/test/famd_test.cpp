@@ -1,4 +1,4 @@
-// FAMD, seed 001 eq. 66–81, on noise-free data from known random attitudes.
+// FAMD, Santos, eq. 66–81, on noise-free data from known random attitudes.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Converse and average attitudes, seed 001 §VII (with the DESIGN.md erratum).
+// Converse and average attitudes, Santos, §VII (with the docs/REFERENCES.md erratum).
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -1,4 +1,4 @@
-// Relative attitude determination, seed 001 §VI and §VIII "Relative Attitude".
+// Relative attitude determination, Santos, §VI and §VIII "Relative Attitude".
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// Earth shape and frames: seed 000 §2.4 worked example (with its erratum), ERFA cross-checks,
-// seed 002 §3.2 orbit/body frames.
+// Earth shape and frames: Nguyen, §2.4 worked example (with its erratum), ERFA cross-checks,
+// Pillet, §3.2 orbit/body frames.
 #include "environment/earth.hpp"
 
 #include <erfa.h>
@@ -21,7 +21,7 @@ Eigen::Matrix3d from_erfa(const double m[3][3]) {
 }
 
 TEST(SeedEarth, TorontoSiteVector) {
-  // Seed 000 Code 2.1/2.2: φ_gd = 43.6532°, λ = −79.2832°, h = 0.076 (km: the toolbox takes km,
+  // Nguyen, Code 2.1/2.2: φ_gd = 43.6532°, λ = −79.2832°, h = 0.076 (km: the toolbox takes km,
   // the comment's "0.076 M" notwithstanding) with R⊕ = 6378.1363 km, e⊕ = 0.081 819 221 456 →
   // [859.52248524, −4541.5945528, 4380.34474178] km. Tolerances: half a unit in each printed digit.
   const Geodetic toronto{43.6532 * kDegToRad, -79.2832 * kDegToRad, 76.0};
@@ -123,8 +123,8 @@ TEST(Earth, NorthEastDown) {
 }
 
 TEST(SeedFrames, OrbitFrameOfSeed002) {
-  // Seed 002 §3.2.3: x toward the motion, z toward the Earth's centre, y completing the triad.
-  // At the seed-001 initial condition (apoapsis, v ⊥ r) x is exactly v̂.
+  // Pillet, §3.2.3: x toward the motion, z toward the Earth's centre, y completing the triad.
+  // At the Santos initial condition (apoapsis, v ⊥ r) x is exactly v̂.
   const OrbitState s = seed001_initial_state();
   const Eigen::Matrix3d m = orbit_from_eci(s.r_eci_m, s.v_eci_m_s);
   EXPECT_LT((m.row(0).transpose() - s.v_eci_m_s.normalized()).norm(), 1e-15);
@@ -142,7 +142,7 @@ TEST(SeedFrames, OrbitFrameOfSeed002) {
 }
 
 TEST(SeedFrames, BodyFrameFromOrbitFrame) {
-  // Seed 002 §3.2.4: body x front, z down. Zero angles: body = orbit frame.
+  // Pillet, §3.2.4: body x front, z down. Zero angles: body = orbit frame.
   EXPECT_LT((body_from_orbit_321(0, 0, 0) - Eigen::Matrix3d::Identity()).norm(), 1e-15);
   // Pitch up by 10°: the nose (body x) expressed in the orbit frame rises toward −z (away from
   // the Earth).

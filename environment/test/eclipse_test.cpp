@@ -1,4 +1,4 @@
-// Eclipse: the seed-001 occultation condition (eq. 11, corrected) and the conical model, against
+// Eclipse: the Santos occultation condition (eq. 11, corrected) and the conical model, against
 // geometry done independently (numerical integration over the solar disk, analytic areas).
 #include "environment/eclipse.hpp"
 
@@ -13,7 +13,7 @@
 namespace formsim::environment {
 namespace {
 
-const Eigen::Vector3d kSun(kAstronomicalUnitM, 0.0, 0.0);  // seed 001 §VIII: 21 March, Sun on +x
+const Eigen::Vector3d kSun(kAstronomicalUnitM, 0.0, 0.0);  // Santos, §VIII: 21 March, Sun on +x
 
 TEST(SeedEclipse, OccultationConditionOfEq11) {
   // Behind the Earth on the anti-Sun line: occulted. In front, or beside the shadow: not.
@@ -115,7 +115,7 @@ TEST(Eclipse, RegionsAndMonotonicTransition) {
 }
 
 TEST(SeedEclipse, CylindricalShadowLiesBetweenUmbraAndPenumbraOnTheSeedOrbit) {
-  // Over one period of the seed-001 orbit (equatorial, Sun on +x), the time the cylindrical model
+  // Over one period of the Santos orbit (equatorial, Sun on +x), the time the cylindrical model
   // (eq. 11) reports occultation is longer than the conical umbra and shorter than umbra +
   // penumbra, since the cylinder lies between the two cones.
   const OrbitState s0 = seed001_initial_state();

@@ -1,4 +1,4 @@
-// The Moon: seed 000 §5 worked examples (with errata), Vallado Example 5-3, the Almanac against
+// The Moon: Nguyen, §5 worked examples (with errata), Vallado Example 5-3, the Almanac against
 // ERFA (eraMoon98) over a century, the phase.
 #include "environment/moon.hpp"
 
@@ -22,7 +22,7 @@ using test::angle_deg;
 double wrap360(double deg) { return std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0); }
 
 TEST(SeedMoon, Moon1994April28) {
-  // Seed 000 Code 5.1/5.2 and Vallado Example 5-3: 1994-04-28 00:00 UTC, T evaluated from that UT
+  // Nguyen, Code 5.1/5.2 and Vallado Example 5-3: 1994-04-28 00:00 UTC, T evaluated from that UT
   // (as Vallado does; the seed says TDB, 60 s later, which moves the Moon 60 km).
   const JulianDate jd = julian_date(parse_iso8601("1994-04-28T00:00:00"));
   const MoonAlmanac moon = moon_almanac(jd);
@@ -69,7 +69,7 @@ TEST(SeedMoon, MeanElongationConstant) {
 }
 
 TEST(SeedMoon, PercentIlluminatedOn2020April3) {
-  // Seed 000 Code 5.3/5.4: 2020-04-03 00:00 UTC, 50 % (1 − cos(λ☾ − λ☉)) = 66.7277 %. This code
+  // Nguyen, Code 5.3/5.4: 2020-04-03 00:00 UTC, 50 % (1 − cos(λ☾ − λ☉)) = 66.7277 %. This code
   // gives 66.7273 %: 0.0005° of phase angle (3 s of lunar motion), below the rounding of the
   // Almanac's own constants (e.g. its 2M phase 269.9° vs 2·134.9° moves this by 1.2e-4 %);
   // 1e-3 % bounds it.

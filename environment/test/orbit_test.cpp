@@ -1,4 +1,4 @@
-// Orbits: seed 001 eq. 10 and its initial condition; elements ↔ state; Kepler propagation against
+// Orbits: Santos, eq. 10 and its initial condition; elements ↔ state; Kepler propagation against
 // conservation laws and an independent anomaly-based path; RK4 order; adaptive integrator; J2.
 #include "environment/orbit.hpp"
 
@@ -45,7 +45,7 @@ std::vector<ClassicalElements> element_sets() {
   return out;
 }
 
-// ---------------------------------------------------------------- seed 001
+// ---------------------------------------------------------------- Santos
 
 TEST(SeedOrbit, InitialConditionOfSeed001) {
   // r = [0, 9400 km, 0], v = [6.4 km/s, 0, 0]: v ⊥ r and below circular speed √(μ/r) = 6.512 km/s,
@@ -103,7 +103,7 @@ TEST(Orbit, ElementsStateRoundTrip) {
 }
 
 TEST(Orbit, SingularCasesRoundTripThroughTheState) {
-  // Circular, equatorial, circular-equatorial, retrograde equatorial (the seed-001 orbit): the
+  // Circular, equatorial, circular-equatorial, retrograde equatorial (the Santos orbit): the
   // elements follow Vallado's conventions and the state survives the round trip.
   const double v_circ = std::sqrt(kEarthGmM3_S2 / 7.0e6);
   const OrbitState cases[] = {
@@ -220,7 +220,7 @@ TEST(Orbit, KeplerPropagationMatchesTheAnomalyChain) {
 // ---------------------------------------------------------------- numerical integrators
 
 TEST(Orbit, Rk4IsFourthOrder) {
-  // Error after one period of the seed-001 orbit with steps dt and dt/2: ratio 2⁴ = 16 for a
+  // Error after one period of the Santos orbit with steps dt and dt/2: ratio 2⁴ = 16 for a
   // 4th-order method (14–18 allows for the higher-order terms at these step sizes).
   const OrbitState s = seed001_initial_state();
   const double period = orbital_period_s(elements_from_state(s).a_m);

@@ -1,4 +1,4 @@
-// The Sun: seed 000 §4 (Almanac), seed 002 §3.3 (Astronomy Answers), seed 001 eq. 12 (circular),
+// The Sun: Nguyen, §4 (Almanac), Pillet, §3.3 (Astronomy Answers), Santos, eq. 12 (circular),
 // the precise ERFA path, equation of time and sunrise/sunset — against seeds (with errata) and ERFA.
 #include "environment/sun.hpp"
 
@@ -55,11 +55,11 @@ ErfaObserved erfa_sun_observed(const CalendarDateTime& utc, const TimeScales& t,
   return out;
 }
 
-// ---------------------------------------------------------------- seed 000 §4.3
+// ---------------------------------------------------------------- Nguyen, §4.3
 
 TEST(SeedSun, AlmanacSunOn2006April2) {
-  // Seed 000 Code 4.1/4.2: 2006-04-02 00:00 UTC, printed unit vector [0.9776782, 0.1911521,
-  // 0.0828717]. Erratum (DESIGN.md): that is 0.084° from what the algorithm gives.
+  // Nguyen, Code 4.1/4.2: 2006-04-02 00:00 UTC, printed unit vector [0.9776782, 0.1911521,
+  // 0.0828717]. Erratum (docs/REFERENCES.md): that is 0.084° from what the algorithm gives.
   const JulianDate jd = julian_date(parse_iso8601("2006-04-02T00:00:00"));
   const SunAlmanac sun = sun_almanac(jd);
   const Eigen::Vector3d printed(0.9776782, 0.1911521, 0.0828717);
@@ -137,10 +137,10 @@ TEST(Sun, PreciseApparentDiffersFromGeometricByAberration) {
   }
 }
 
-// ---------------------------------------------------------------- seed 002 §3.3
+// ---------------------------------------------------------------- Pillet, §3.3
 
 TEST(SeedSun, AstronomyAnswersTallinnExample) {
-  // Seed 002 §3.3, 2017-05-11 18:00 UTC, Tallinn University of Technology. The thesis swaps the
+  // Pillet, §3.3, 2017-05-11 18:00 UTC, Tallinn University of Technology. The thesis swaps the
   // coordinates; Tallinn is lat 59.395884° N, lon 24.671431° E. With the correct JD 2457885.25:
   const JulianDate jd{2457885.0, 0.25};
   const double lat = 59.395884 * kDegToRad;
@@ -153,7 +153,7 @@ TEST(SeedSun, AstronomyAnswersTallinnExample) {
   EXPECT_NEAR(s.ecliptic_longitude_rad * kRadToDeg, 50.939, 0.0005);
   // The thesis prints C ≈ 1.5208°; the formula gives 1.5206° (2e-4° apart, unexplained).
   EXPECT_NEAR(s.equation_of_center_rad * kRadToDeg, 1.5206, 0.00005);
-  // True values (the DESIGN.md erratum: alt ≈ 3.3°, az ≈ 300.8° from north). The method itself,
+  // True values (the docs/REFERENCES.md erratum: alt ≈ 3.3°, az ≈ 300.8° from north). The method itself,
   // evaluated here another way: α, δ by the exact ecliptic → equatorial rotation with the
   // obliquity the A/D series stand for (23.4393°; the series reproduce it to ≤ 3e-4°), θ by the
   // seed's Table 2 with the EAST longitude, and alt/az from the local east-north-up components of
@@ -292,11 +292,11 @@ TEST(Sun, AlmanacSkyPositionNearPrecise) {
   }
 }
 
-// ---------------------------------------------------------------- seed 001 eq. 12
+// ---------------------------------------------------------------- Santos, eq. 12
 
 TEST(SeedSun, CircularModel) {
   const Eigen::Vector3d r0 = sun_circular_eci_m(0.0);
-  EXPECT_LT((r0 - Eigen::Vector3d(kAstronomicalUnitM, 0, 0)).norm(), 1e-3);  // seed 001 §VIII, 21 March
+  EXPECT_LT((r0 - Eigen::Vector3d(kAstronomicalUnitM, 0, 0)).norm(), 1e-3);  // Santos, §VIII, 21 March
   const double i = 23.4 * kDegToRad;
   const Eigen::Vector3d r1 = sun_circular_eci_m(kSiderealYearS / 4.0);
   EXPECT_LT((r1 / kAstronomicalUnitM - Eigen::Vector3d(0.0, std::cos(i), std::sin(i))).norm(), 1e-12);
@@ -379,7 +379,7 @@ TEST(Sun, SunriseSunsetTallinn) {
   const double half_day_h = std::acos(cos_h) * kRadToDeg / 15.0 / 1.0027379;  // sidereal → solar
   EXPECT_NEAR((*s.sunset_jd_utc - *s.sunrise_jd_utc) * 24.0, 2.0 * half_day_h, 4.0 / 60.0);
   EXPECT_NEAR(0.5 * (*s.sunset_jd_utc + *s.sunrise_jd_utc), s.transit_jd_utc, 1.0 / 1440.0);
-  // And the seed-002 transit formula agrees with ours to its 0.0009 d (≈ 1.3 min) constants.
+  // And the Pillet transit formula agrees with ours to its 0.0009 d (≈ 1.3 min) constants.
   const SunAstronomyAnswers aa = sun_astronomy_answers(JulianDate{s.transit_jd_utc, 0.0}, tallinn.latitude_rad,
                                                        tallinn.longitude_rad);
   EXPECT_NEAR(aa.transit_jd, s.transit_jd_utc, 2.0 / 1440.0);

@@ -1,4 +1,4 @@
-// Time: seed 000 §3 and seed 002 §3.3 worked examples (with their errata), and the time scales,
+// Time: Nguyen, §3 and Pillet, §3.3 worked examples (with their errata), and the time scales,
 // Julian dates and sidereal times against ERFA over many epochs.
 #include "environment/time.hpp"
 
@@ -22,10 +22,10 @@ double seconds_apart(const JulianDate& a, double jd1, double jd2) {
   return ((a.jd1 - jd1) + (a.jd2 - jd2)) * kSecondsPerDay;
 }
 
-// ---------------------------------------------------------------- seed 000 §3.5
+// ---------------------------------------------------------------- Nguyen, §3.5
 
 TEST(SeedTime, J2000JulianDate) {
-  // GIVEN 2000-01-01 12:00:00 (seed 000 Code 3.1) WHEN converted THEN JD = 2451545.0 exactly.
+  // GIVEN 2000-01-01 12:00:00 (Nguyen, Code 3.1) WHEN converted THEN JD = 2451545.0 exactly.
   const CalendarDateTime j2000{2000, 1, 1, 12, 0, 0.0};
   EXPECT_EQ(julian_date(j2000).value(), 2451545.0);
   EXPECT_EQ(julian_date_1900_2100(j2000).value(), 2451545.0);
@@ -101,10 +101,10 @@ TEST(Time, CalendarDateRoundTripsAndAgreesWithErfaJd2cal) {
   }
 }
 
-// ---------------------------------------------------------------- seed 000 §3.6–3.7
+// ---------------------------------------------------------------- Nguyen, §3.6–3.7
 
 TEST(SeedTime, TaiOfTheSeedEpoch) {
-  // Seed 000 Code 3.3/3.4: 2022-03-24 12:02:00 UTC → TAI JD 2459663.0018171296 (TAI − UTC = 37 s).
+  // Nguyen, Code 3.3/3.4: 2022-03-24 12:02:00 UTC → TAI JD 2459663.0018171296 (TAI − UTC = 37 s).
   // The seed writes the input as [2022, 3, 24, 12, 1, 60]; 12:01:60 is not a UTC label (only a
   // day ending in a leap second has a 60th second, at 23:59), so it is rejected; 12:02:00 is meant.
   const TimeScales t = time_scales_from_utc(parse_iso8601("2022-03-24T12:02:00"));
@@ -114,7 +114,7 @@ TEST(SeedTime, TaiOfTheSeedEpoch) {
 }
 
 TEST(SeedTime, TerrestrialTimeOfTheSeedEpoch) {
-  // Seed erratum (DESIGN.md): the printed TT 2459695.1858171294 is TAI + 32.184 DAYS. TT = TAI +
+  // Seed erratum (docs/REFERENCES.md): the printed TT 2459695.1858171294 is TAI + 32.184 DAYS. TT = TAI +
   // 32.184 s = 2459663.0021896297 (ERFA eraTaitt gives the same).
   const TimeScales t = time_scales_from_utc(parse_iso8601("2022-03-24T12:02:00Z"));
   EXPECT_NEAR((t.jd_tt.jd1 - 2459663.0) + t.jd_tt.jd2, 0.0021896296, kPrinted10DecimalsDays);
@@ -130,7 +130,7 @@ TEST(SeedTime, TerrestrialTimeOfTheSeedEpoch) {
 }
 
 TEST(SeedTime, TdbTwoTermApproximationWithinItsOmittedTerms) {
-  // Seed 000 §3.7.2: TDB ≈ TT + 0.001658 sin M + 0.000 013 85 sin 2M. Against eraDtdb's full
+  // Nguyen, §3.7.2: TDB ≈ TT + 0.001658 sin M + 0.000 013 85 sin 2M. Against eraDtdb's full
   // Fairhead–Bretagnon series over 1950–2050. The approximation omits the series' other terms; the
   // largest ones (22.4, 4.8, 4.7, 2.3, 1.7, 1.6, 1.3, 1.2, 1.1 µs …, plus the 1.3 µs error of the
   // rounded 1658 µs amplitude and the 102 µs·T secular term, ≤ 5 µs here) add up to ≈ 45 µs, so
@@ -239,12 +239,12 @@ TEST(TimeScales, AdvanceMatchesAFreshConversion) {
   EXPECT_EQ(t1.utc_calendar.day, 4);
 }
 
-// ---------------------------------------------------------------- seed 002 §3.3 Julian dates
+// ---------------------------------------------------------------- Pillet, §3.3 Julian dates
 
 TEST(SeedTime, AstronomyAnswersJulianDayOfTallinnExample) {
-  // Seed 002 §3.3, 2017-05-11 18:00:00: a = 0, y = 6817, m = 2 as printed. The printed day number
+  // Pillet, §3.3, 2017-05-11 18:00:00: a = 0, y = 6817, m = 2 as printed. The printed day number
   // J = 2457886 is one too many: the formula gives 2457885 (eraCal2jd agrees); and JD = J + (18 −
-  // 12)/24 = 2457885.25, printed "2357886.25" (DESIGN.md erratum: a typo for 2457885.25). The
+  // 12)/24 = 2457885.25, printed "2357886.25" (docs/REFERENCES.md erratum: a typo for 2457885.25). The
   // intermediate a = (14 − 5) div 12 = 0, y = 2017 + 4800 − a = 6817, m = 5 + 12a − 3 = 2 are the
   // printed ones; only the last step is off.
   EXPECT_EQ(julian_day_number(2017, 5, 11), 2457885);

@@ -63,7 +63,7 @@ class MessagingEndpoints : public ::testing::TestWithParam<Pairing> {
         b_(Participant::create(GetParam().reader, test::domain(), test::options("reader-side"))) {}
 
   // Both directions of the match, then one sample through: a sample written just after a match can
-  // still be lost (../shared/DESIGN.md; seen here for Fast DDS -> Cyclone under load), so the test
+  // still be lost (docs/REFERENCES.md; seen here for Fast DDS -> Cyclone under load), so the test
   // sends "sync" samples until one arrives. Later samples on that writer/reader pair are reliable.
   template <class T>
   void wait_matched(Writer<T>& w, Reader<T>& r) {

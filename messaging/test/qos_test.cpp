@@ -35,7 +35,7 @@ std::string profile_name(const ::testing::TestParamInfo<const QosProfile*>& info
   return std::string(info.param->name);
 }
 
-// ---- the profiles themselves: what ../shared/DESIGN.md asks for ----
+// ---- the profiles themselves: what docs/REFERENCES.md asks for ----
 
 TEST(MessagingQosProfiles, MatchTheDesign) {
   // Live data: reliable, volatile, keep-last.

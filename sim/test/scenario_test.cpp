@@ -74,9 +74,22 @@ TEST(Scenario, UnknownKeyIsRejectedWithFileLineAndKey) {
   EXPECT_EQ(error_of("[[vehicle]]\nid = 1\ninertia = 3\n"),
             "s.toml:3: vehicle[0].inertia: unknown key (check the spelling; see scenarios/README.md for the format)");
   EXPECT_EQ(error_of("duraton_s = 3\n[[vehicle]]\nid = 1\n"),
-            "s.toml:1: duraton_s: unknown key (check the spelling; see scenarios/README.md for the format)");
+            "s.toml:1: duraton_s: unknown key (did you mean duration_s? See scenarios/README.md for the format)");
   EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.sensors.gyro]\nsigma_v = 1\n"),
             "s.toml:4: vehicle[0].sensors.gyro.sigma_v: unknown key (check the spelling; see scenarios/README.md for the format)");
+}
+
+// GIVEN a misspelt key whose default makes another key wrong (duraton_s leaves duration_s at 60 s,
+// before steady_state_start_s), or a typo in a vehicle beside a bad value at the top WHEN read THEN
+// the unknown key is the error, not the semantic one it caused or that stands before it.
+TEST(Scenario, UnknownKeysAreReportedBeforeSemanticChecks) {
+  EXPECT_EQ(error_of("duraton_s = 300\nsteady_state_start_s = 100\n[[vehicle]]\nid = 1\n"),
+            "s.toml:1: duraton_s: unknown key (did you mean duration_s? See scenarios/README.md for the format)");
+  EXPECT_EQ(error_of("substeps = 0\n[[vehicle]]\nid = 1\n[vehicle.sensors.gyro]\nsigma_v_arcsec = 1\n"),
+            "s.toml:5: vehicle[0].sensors.gyro.sigma_v_arcsec: unknown key (did you mean sigma_v_arcsec_s? See "
+            "scenarios/README.md for the format)");
+  // Without a typo the first problem is still the one reported.
+  EXPECT_EQ(error_of("substeps = 0\nduration_s = \"x\"\n[[vehicle]]\nid = 1\n"), "s.toml:1: substeps: must be in [1, 1000]");
 }
 
 TEST(Scenario, WrongTypeIsRejected) {

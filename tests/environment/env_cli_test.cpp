@@ -117,7 +117,7 @@ TEST(EnvCli, TimeOfTheSeedEpoch) {
   for (const char* key : {"jd_utc", "mjd_utc", "jd_tai", "jd_tt", "jd_tdb", "tai_minus_utc_s", "gmst_rad", "t_tt_centuries"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  // Seed 000 Code 3.4 to its printed digits; TT per the erratum.
+  // Nguyen, Code 3.4 to its printed digits; TT per the erratum.
   EXPECT_NEAR(j["jd_tai"].get<double>(), 2459663.0018171296, 5e-10);  // one ulp of a JD near 2.46e6
   EXPECT_NEAR(j["jd_tt"].get<double>(), 2459663.0021896297, 5e-10);
   EXPECT_EQ(j["tai_minus_utc_s"].get<double>(), 37.0);
@@ -132,7 +132,7 @@ TEST(EnvCli, TimeOfTheSeedEpoch) {
 TEST(EnvCli, SiteOfTheSeedExample) {
   const json j = run_json({"env", "site", "--lat", "43.6532", "--lon", "-79.2832", "--height-km", "0.076", "--ellipsoid", "seed"});
   const Eigen::Vector3d r = vec(j["r_ecef_km"]);
-  EXPECT_NEAR(r.x(), 859.52248524, 5e-9);  // seed 000 Code 2.2, half a unit of the printed digit
+  EXPECT_NEAR(r.x(), 859.52248524, 5e-9);  // Nguyen, Code 2.2, half a unit of the printed digit
   EXPECT_NEAR(r.y(), -4541.5945528, 5e-8);
   EXPECT_NEAR(r.z(), 4380.34474178, 5e-9);
   EXPECT_TRUE(j.contains("geocentric_lat_deg"));
@@ -155,7 +155,7 @@ TEST(EnvCli, SunAltAzTallinn) {
   for (const char* key : {"alt_deg", "az_deg", "ra_deg", "dec_deg"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  // DESIGN.md erratum for seed 002: the true values are near alt 3.3°, az 300.8° (from north); the
+  // docs/REFERENCES.md erratum for Pillet: the true values are near alt 3.3°, az 300.8° (from north); the
   // models themselves are checked against ERFA in environment/test/sun_test.cpp. Here: the command
   // prints the library's figures.
   EXPECT_NEAR(j["alt_deg"].get<double>(), 3.3, 0.05);

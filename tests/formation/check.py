@@ -71,7 +71,7 @@ def converged(out, args):
 
 
 def relative_rms(out):
-    # Seed 001 §VIII: sigma21 = 0.0015, sigma13 = 0.0015, sigma32 = 0.0014 deg; within a factor 2.
+    # Santos, §VIII: sigma21 = 0.0015, sigma13 = 0.0015, sigma32 = 0.0014 deg; within a factor 2.
     paper = {"2-1": 0.0015, "1-3": 0.0015, "3-2": 0.0014}
     got = load(out)["formation"]["relative_attitude_rms_deg"]
     for pair, p in paper.items():

@@ -1,4 +1,4 @@
-// Seed 001 §VIII reproduced by the scenarios/*.toml files, run in process (sim::run_inprocess) and
+// Santos, §VIII reproduced by the scenarios/*.toml files, run in process (sim::run_inprocess) and
 // summarised from their telemetry (sim::summarize) exactly as `formsim run` does.
 //
 // Criterion for a figure: the measured value is within a factor 2 of the paper's (the brief's

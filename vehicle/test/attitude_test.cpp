@@ -164,7 +164,7 @@ TEST(Attitude, SlerpHalfWayIsEquidistant) {
 }
 
 TEST(Attitude, RotationBetweenVectorsIsExact) {
-  // Seed 002 §4.1: p1 (its Sun vector, as printed in §4.1) onto p2. The thesis's own quaternion
+  // Pillet, §4.1: p1 (its Sun vector, as printed in §4.1) onto p2. The thesis's own quaternion
   // misses p2 by ~0.02 (it says so); the exact construction hits it to machine precision.
   const Vec3 p1 = Vec3(-0.17482, -0.86934, 0.46226).normalized();
   const Vec3 p2 = Vec3(-0.86934, -0.17482, 0.46226).normalized();

@@ -1,4 +1,4 @@
-// MEKF (seed 001 eq. 25–43) against truths generated here (exact constant-rate rotation, gyro and
+// MEKF (Santos, eq. 25–43) against truths generated here (exact constant-rate rotation, gyro and
 // vector/star-tracker measurements with known noise): convergence from a large initial error,
 // Monte-Carlo NEES consistency, drift convergence, the value of estimating the drift, the
 // star-tracker figures of §VIII, the covariance options, and divergence detection.

@@ -1,4 +1,4 @@
-// Manoeuvre supervisor and MLQR (seed 001 §V): 10° reference steps along the geodesic, the
+// Manoeuvre supervisor and MLQR (Santos, §V): 10° reference steps along the geodesic, the
 // re-linearisation flags and the cached gain, and closed-loop manoeuvres on an RK4 rigid-body
 // truth with saturated thrusters or ideal wheels (the §VIII cases).
 #include "vehicle/mlqr.hpp"

@@ -1,4 +1,4 @@
-// q-method (seed 001 eq. 19–23) against the known attitude that generated noise-free vectors, the
+// q-method (Santos, eq. 19–23) against the known attitude that generated noise-free vectors, the
 // loss identity L = Σa − λ_max, and the sign supervision on a rotation through q4 = 0.
 #include "vehicle/qmethod.hpp"
 

@@ -1,4 +1,4 @@
-// Rate EKF (seed 001 eq. 24) against an RK4 truth of Euler's equation with wheels: the estimate
+// Rate EKF (Santos, eq. 24) against an RK4 truth of Euler's equation with wheels: the estimate
 // beats the raw gyro, Φ matches a finite-difference Jacobian of eq. 24, and bad input is caught.
 #include "vehicle/rate_ekf.hpp"
 

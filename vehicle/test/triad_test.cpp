@@ -1,4 +1,4 @@
-// TRIAD (seed 001 eq. 82–84) against the matrix that generated noise-free vector pairs, its exact
+// TRIAD (Santos, eq. 82–84) against the matrix that generated noise-free vector pairs, its exact
 // first-vector property, and agreement with the q-method.
 #include "vehicle/triad.hpp"
 

@@ -1,4 +1,4 @@
-// Wheel reset (seed 001 §V): the commanded wheel torque gives the pole −1/40 s⁻¹ on an ideal
+// Wheel reset (Santos, §V): the commanded wheel torque gives the pole −1/40 s⁻¹ on an ideal
 // wheel, and the thruster compensation W^a M^c keeps the attitude while the momentum is dumped.
 #include "vehicle/wheel_reset.hpp"
 
