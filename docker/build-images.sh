@@ -4,6 +4,7 @@
 #                          packages the executables link against, found with ldd + dpkg -S.
 #   formsim:latest         the base plus build/'s executables, config/ and scenarios/.
 # Usage: docker/build-images.sh [BUILD_DIR]   (default: build; run scripts/setup and build first)
+#        FORMSIM_BASE_ONLY=1 docker/build-images.sh [BUILD_DIR]   only the base (docker/test-deb.sh)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${1:-build}
@@ -33,6 +34,8 @@ if [[ "$(docker image inspect -f '{{index .Config.Labels "formsim.packages"}}' f
 else
   echo "build-images: formsim-base:bookworm is up to date"
 fi
+
+if [[ "${FORMSIM_BASE_ONLY:-0}" == 1 ]]; then exit 0; fi
 
 context=$(mktemp -d)
 trap 'rm -rf "$context"' EXIT
