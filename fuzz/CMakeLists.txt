@@ -44,7 +44,7 @@ add_custom_command(OUTPUT ${_wire_seeds}/.stamp
                    DEPENDS formsim_make_wire_corpus
                    COMMENT "Serializing the seed corpus of wire_fuzz")
 add_custom_target(formsim_wire_seeds ALL DEPENDS ${_wire_seeds}/.stamp)
-formsim_fuzz_target(wire_fuzz SOURCES wire_fuzz.cpp
+formsim_fuzz_target(wire_fuzz SOURCES wire_fuzz.cpp wire_cyclonedds.cpp
                     DEPS formsim_messaging formsim_messaging_testing formsim_idl_fastdds formsim_idl_cyclonedds
                     SEEDS ${_wire_seeds})
 add_dependencies(wire_fuzz formsim_wire_seeds)

@@ -9,18 +9,15 @@
 // for bit, and validate() must give both the same verdict (a mixed formation must not see two runs).
 //   Fast DDS: TopicDataType::deserialize on a SerializedPayload_t (what DataReader::take calls);
 //             an exception escaping it is a finding (it would escape take_next_sample).
-//   Cyclone:  dds_stream_normalize_data (the receive path's check and byte swap) and dds_stream_read
-//             into the C type (what dds_take does), freed with dds_stream_free_sample.
+//   Cyclone:  fuzz/wire_cyclonedds.cpp (its own file: Cyclone's internal headers define macros that
+//             clash with Fast DDS's).
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstring>
 #include <exception>
-#include <vector>
-
-#include <dds/ddsi/ddsi_cdrstream.h>
 
 #include "fuzz/fuzz.hpp"
-#include "messaging/cyclonedds/convert.hpp"
+#include "fuzz/wire_cyclonedds.hpp"
 #include "messaging/fastdds/convert.hpp"
 #include "messaging/testing/samples.hpp"
 #include "messaging/topics.hpp"
@@ -39,32 +36,10 @@ bool decode_fastdds(const std::uint8_t* data, std::size_t size, T& out) {
   typename m::fastdds::FastType<T>::Gen gen;
   try {
     if (!type.deserialize(&payload, &gen)) return false;
-  } catch (const std::exception& e) {
+  } catch (const std::exception&) {
     formsim::fuzz::fail("an exception escaped Fast DDS's deserialize (it would escape DataReader::take)");
   }
   return m::fastdds::from_fastdds(gen, out) == m::RejectReason::kNone;
-}
-
-template <class T>
-bool decode_cyclonedds(const std::uint8_t* data, std::size_t size, T& out) {
-  if (size < 4 || data[0] != 0 || (data[1] != 0 && data[1] != 1)) return false;  // CDR_BE / CDR_LE only
-  const bool big_endian = data[1] == 0;
-  const auto body = static_cast<std::uint32_t>(size - 4);
-  std::vector<std::uint64_t> aligned((body + 7) / 8 + 1);  // the receive path copies into aligned memory
-  char* buf = reinterpret_cast<char*>(aligned.data());
-  if (body > 0) std::memcpy(buf, data + 4, body);
-  const dds_topic_descriptor_t* desc = m::cyclonedds::CycloneType<T>::descriptor();
-  std::uint32_t offset = 0;
-  if (dds_stream_normalize_data(buf, &offset, body, big_endian, CDR_ENC_VERSION_1, desc->m_ops) == nullptr) return false;
-  dds_istream_t is;
-  dds_istream_init(&is, body, buf, CDR_ENC_VERSION_1);
-  typename m::cyclonedds::CycloneType<T>::C c;
-  std::memset(&c, 0, sizeof c);
-  dds_stream_read(&is, reinterpret_cast<char*>(&c), desc->m_ops);
-  const bool ok = m::cyclonedds::from_cyclone(c, out) == m::RejectReason::kNone;
-  dds_stream_free_sample(&c, desc->m_ops);
-  dds_istream_fini(&is);
-  return ok;
 }
 
 template <class T>
@@ -72,7 +47,7 @@ void decode_both(const std::uint8_t* data, std::size_t size) {
   T fast{};
   T cyclone{};
   const bool fast_ok = decode_fastdds(data, size, fast);
-  const bool cyclone_ok = decode_cyclonedds(data, size, cyclone);
+  const bool cyclone_ok = formsim::fuzz::decode_cyclonedds(data, size, cyclone);
   m::ReaderFilter any;  // the always-on checks
   const m::RejectReason fast_verdict = fast_ok ? m::validate(fast, any) : m::RejectReason::kInvalidField;
   const m::RejectReason cyclone_verdict = cyclone_ok ? m::validate(cyclone, any) : m::RejectReason::kInvalidField;
