@@ -9,6 +9,9 @@
 #include <string>
 #include <string_view>
 
+// The entry point every target defines (libFuzzer's interface).
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+
 namespace formsim::fuzz {
 
 // A rejection must be one line a person can read: no line end, at most `max_bytes`.

@@ -17,7 +17,8 @@ void add_config_option(CLI::App& app, const std::string& help);
 
 // An integer option's value as decimal digits in [lo, hi] ("-" allowed when lo < 0). CLI11 alone
 // reads with strtoll base 0 and clamps: 0x10 was 16, 010 was 8 and 99999999999999999999 became
-// 9223372036854775807 without a word. The value is passed on in canonical decimal.
+// 9223372036854775807 without a word. The value is passed on in canonical decimal, so it must be
+// added with Option::transform (a check() may not change the value).
 CLI::Validator decimal_range(std::int64_t lo, std::int64_t hi);
 
 // `what` as one line (line ends become spaces) of at most `max_bytes` (cut on a UTF-8 boundary,

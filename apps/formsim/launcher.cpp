@@ -448,7 +448,7 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->capture_default_str()
       ->group(group);
   run.add_option("--domain", o.domain, "DDS domain id (default: the first free one of 10..59, locked for the run)")
-      ->check(cli::decimal_range(0, 232))
+      ->transform(cli::decimal_range(0, 232))
       ->group(group);
   run.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml for every process (config/README.md)")
       ->check(CLI::ExistingDirectory)

@@ -217,9 +217,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "Scenario file (TOML; format in scenarios/README.md)")->required();
   cmd->add_flag("--inprocess", o->inprocess, "Run every vehicle and the coordinator in this process (default: one process each, over DDS)");
   cmd->add_option("--out", o->out, "Output directory: telemetry/, summary.json, plots/ (required with --inprocess; else default out/<scenario name>)");
-  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->check(cli::decimal_range(0, INT64_MAX));
+  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->transform(cli::decimal_range(0, INT64_MAX));
   cmd->add_option("--monte-carlo", o->monte_carlo, "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean and spread")
-      ->check(cli::decimal_range(1, 100000));
+      ->transform(cli::decimal_range(1, 100000));
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
                   "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
       ->check(CLI::PositiveNumber)->capture_default_str();

@@ -67,7 +67,7 @@ void add_summarize_command(CLI::App& app) {
   cmd->add_option("--processes", o->processes, "Number of processes the run used")->check(CLI::PositiveNumber);
   cmd->add_option("--wall-s", o->wall_s, "Wall-clock duration of the run [s], if known")->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "The seed the processes used, if not the scenario's")
-      ->check(cli::decimal_range(0, INT64_MAX));
+      ->transform(cli::decimal_range(0, INT64_MAX));
   cmd->footer("Example: formsim summarize scenarios/formation-converse.toml --out out/docker --dds mixed --processes 4");
   cmd->callback([o] { summarize(*o); });
 }

@@ -376,7 +376,7 @@ int main(int argc, char** argv) {
       ->envname("FORMSIM_DDS")
       ->capture_default_str();
   app.add_option("--domain", c.domain, "DDS domain id; every process of one test or formation uses the same")
-      ->check(formsim::cli::decimal_range(0, 232))
+      ->transform(formsim::cli::decimal_range(0, 232))
       ->envname("FORMSIM_DOMAIN")
       ->capture_default_str();
   app.add_option("--dds-config", c.dds_config, "Folder with fastdds.xml and cyclonedds.xml")->check(CLI::ExistingDirectory);

@@ -23,14 +23,14 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
   app.add_option("--scenario", o.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--dds", o.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->check(cli::decimal_range(0, 232))
+  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->transform(cli::decimal_range(0, 232))
       ->capture_default_str();
   app.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
                                                "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", o.out, "Output folder: " + outputs_help + " (default out/<scenario name>)");
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
-      ->check(cli::decimal_range(0, INT64_MAX));
+      ->transform(cli::decimal_range(0, INT64_MAX));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
       ->check(CLI::Range(0.001, 10.0))->capture_default_str();
   app.add_option("--max-telemetry-gb", o.max_telemetry_gb,

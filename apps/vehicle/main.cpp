@@ -433,7 +433,7 @@ int main(int argc, char** argv) {
                "by `formsim run SCENARIO`; start one per vehicle by hand to spread a formation over machines or vendors."};
   formsim::process::add_process_options(app, c, program, "telemetry/vehicle-<id>.csv, stats/vehicle-<id>.json");
   app.add_option("--id", c.id, "Vehicle id: the `id` of one [[vehicle]] table of the scenario")->required()
-      ->check(formsim::cli::decimal_range(1, 4294967295LL));
+      ->transform(formsim::cli::decimal_range(1, 4294967295LL));
   app.add_option("--startup-timeout", c.startup_timeout_s, "Seconds to wait for the coordinator to start the run")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--coordinator-timeout", c.coordinator_timeout_s,

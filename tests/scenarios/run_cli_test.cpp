@@ -211,4 +211,38 @@ TEST(RunCli, MissingOptionsAreBadInput) {
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
 }
 
+// GIVEN a seed CLI11 alone would read with strtoll base 0 (0x10 -> 16, 010 -> 8) or clamp
+// (99999999999999999999 -> INT64_MAX) WHEN given to formsim run THEN decimal only: 010 is 10, the
+// others are bad input naming --seed.
+TEST(RunCli, SeedsAreDecimalAndInRange) {
+  const fs::path out = work_dir() / "seed";
+  for (const char* bad : {"0x10", "99999999999999999999", "-1", "1e3", ""}) {
+    const Result r = run({"run", scenario("observer-qmethod"), "--inprocess", "--no-plots", "--out", out.string(), "--seed", bad});
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
+  const Result r = run({"run", scenario("observer-qmethod"), "--inprocess", "--no-plots", "--out", out.string(), "--seed", "010"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(slurp(out / "summary.json"))["seed"], 10);
+}
+
+// GIVEN a scenario whose telemetry could reach 150 GB (1e8 ticks) WHEN run THEN refused before the
+// first tick, naming the flag; raising the limit is the user's explicit choice.
+TEST(RunCli, RunsThatWouldFillTheDiskAreRefused) {
+  const fs::path big = work_dir() / "big.toml";
+  { std::ofstream(big) << "duration_s = 100\nstep_s = 1e-6\n[[vehicle]]\nid = 1\n"; }
+  const fs::path out = work_dir() / "big";
+  Result r = run({"run", big.string(), "--inprocess", "--no-plots", "--out", out.string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--max-telemetry-gb"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out / "telemetry")) << "nothing is written for a refused run";
+  // Monte Carlo multiplies the estimate: 3000 ticks of observer-qmethod fit once but not 100 000 times.
+  r = run({"run", scenario("observer-qmethod"), "--inprocess", "--no-plots", "--out", out.string(), "--monte-carlo",
+           "100000"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("x 100000 runs"), std::string::npos) << r.err;
+}
+
 }  // namespace
