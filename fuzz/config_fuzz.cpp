@@ -56,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     app.parse(3, argv);
   } catch (const CLI::ParseError& e) {
-    formsim::fuzz::require_one_line(formsim::cli::one_line(e.what()), 410);
+    formsim::fuzz::require_one_line(formsim::cli::one_line(e.what()), 460);  // 400 + "... (N bytes)"
   }
   return 0;
 }

@@ -89,7 +89,7 @@ TEST(Scenario, UnknownKeysAreReportedBeforeSemanticChecks) {
             "s.toml:5: vehicle[0].sensors.gyro.sigma_v_arcsec: unknown key (did you mean sigma_v_arcsec_s? See "
             "scenarios/README.md for the format)");
   // Without a typo the first problem is still the one reported.
-  EXPECT_EQ(error_of("substeps = 0\nduration_s = \"x\"\n[[vehicle]]\nid = 1\n"), "s.toml:1: substeps: must be in [1, 1000]");
+  EXPECT_EQ(error_of("settle_threshold_deg = -1\nsubsteps = 0\n[[vehicle]]\nid = 1\n"), "s.toml:2: substeps: must be in [1, 1000]");
 }
 
 TEST(Scenario, WrongTypeIsRejected) {

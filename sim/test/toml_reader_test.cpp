@@ -47,7 +47,7 @@ TEST(TomlReader, UnknownKeyNamesFileLineAndKey) {
     v.number("inertia");
     v.reject_unknown_keys();
   });
-  EXPECT_EQ(msg, "test.toml:3: vehicle.inertai: unknown key (check the spelling; see scenarios/README.md for the format)");
+  EXPECT_EQ(msg, "test.toml:3: vehicle.inertai: unknown key (did you mean inertia? See scenarios/README.md for the format)");
 }
 
 TEST(TomlReader, WrongTypeAndWrongSize) {
