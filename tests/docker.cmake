@@ -30,7 +30,13 @@ if(FORMSIM_DOCKER_TESTS)
       # Alone: while it imports images and starts containers, formation runs beside it on the host
       # have seen their DDS traffic stall for 0.5-2 s (false losses in two real-time tests).
       RUN_SERIAL TRUE)
+    # The .deb (cpack -G DEB) installs on a clean Debian 12 container and runs the formation there.
+    add_test(NAME docker_deb_installs_and_runs_on_clean_debian
+             COMMAND bash -c "cd '${PROJECT_BINARY_DIR}' && '${CMAKE_CPACK_COMMAND}' -G DEB >cpack.log 2>&1 || { cat cpack.log; exit 1; }; '${PROJECT_SOURCE_DIR}/docker/test-deb.sh' '${PROJECT_BINARY_DIR}'"
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docker_deb_installs_and_runs_on_clean_debian PROPERTIES
+      LABELS "docker;install" TIMEOUT 1200 RESOURCE_LOCK docker RUN_SERIAL TRUE)
   else()
-    message(STATUS "formsim: no Docker engine answering: the docker formation test is not registered")
+    message(STATUS "formsim: no Docker engine answering: the docker tests are not registered")
   endif()
 endif()
