@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "sim/output_budget.hpp"
 #include "sim/scenario.hpp"
 
 namespace formsim::app {
@@ -41,7 +42,7 @@ struct LauncherOptions {
   bool realtime = false;
   double speed = 1.0;
   bool quiet = false;
-  double max_telemetry_gb = 2.0;  // passed to every child (set from formsim run --max-telemetry-gb)
+  double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;  // passed to every child (formsim run --max-telemetry-gb)
 };
 
 // Registers --dds, --domain, --dds-config, --order, ... on the `run` subcommand.

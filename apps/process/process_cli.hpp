@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "messaging/participant.hpp"
+#include "sim/output_budget.hpp"
 #include "sim/scenario.hpp"
 
 namespace formsim::process {
@@ -49,7 +50,7 @@ struct ProcessOptions {
   std::string out;
   long long seed = -1;
   double heartbeat_period_s = 0.1;
-  double max_telemetry_gb = 2.0;  // sim::kDefaultMaxTelemetryGb (sim/output_budget.hpp)
+  double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
 };
 
 // Adds --version, --config, --scenario, --dds, --domain, --dds-config, --out (outputs_help says what
@@ -61,7 +62,8 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
 
 // Loads o.scenario, applies --seed, defaults --out to out/<scenario name> and checks the vehicle
-// count against what a distributed run carries and the run's telemetry against --max-telemetry-gb. On error prints "<program>: <what>" on stderr and
+// count against what a distributed run carries and the run's telemetry against --max-telemetry-gb.
+// On error prints "<program>: <what>" on stderr and
 // returns nullopt (the caller exits kExitBadInput).
 std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::string& program);
 
