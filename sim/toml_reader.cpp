@@ -68,13 +68,21 @@ std::optional<TomlBoundsProblem> toml_bounds_problem(std::string_view text, cons
 }
 
 namespace {
+// Control characters (a line end toml++ quotes from the input: "saw 'fals\n'", found by
+// fuzz/scenario_fuzz) become '?': an error is one line, and no raw byte reaches the terminal.
+std::string printable(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+
 std::string format_error(const std::string& file, int line, const std::string& key, const std::string& problem) {
   std::ostringstream s;
-  s << cut_for_message(file, 256);
+  s << printable(cut_for_message(file, 256));
   if (line > 0) s << ':' << line;
   s << ": ";
-  if (!key.empty()) s << cut_for_message(key) << ": ";
-  s << cut_for_message(problem, 400);
+  if (!key.empty()) s << printable(cut_for_message(key)) << ": ";
+  s << printable(cut_for_message(problem, 400));
   return s.str();
 }
 

@@ -125,5 +125,13 @@ TEST(TomlReader, LongKeysAreCutInMessages) {
   EXPECT_EQ(cut_for_message("\xc3\xa9\xc3\xa9", 3), "\xc3\xa9... (4 bytes)");  // not inside the second é
 }
 
+// GIVEN a syntax error that toml++ describes by quoting the input up to a line end (found by
+// fuzz/scenario_fuzz) WHEN reported THEN one line, the line end shown as '?'.
+TEST(TomlReader, ParserMessagesStayOneLine) {
+  const std::string msg = error_of([] { TomlDocument::from_string("a = fals\n", "t.toml"); });
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t.toml:1: TOML syntax error"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace formsim::sim
