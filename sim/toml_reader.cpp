@@ -2,19 +2,87 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace formsim::sim {
 
+std::string cut_for_message(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+std::optional<TomlBoundsProblem> toml_bounds_problem(std::string_view text, const TomlLimits& limits) {
+  if (text.size() > limits.max_bytes)
+    return TomlBoundsProblem{0, std::to_string(text.size()) + " bytes; at most " + std::to_string(limits.max_bytes)};
+  // A lexical pass: skips strings and comments, and counts the dots of one key or header (reset at
+  // '=', ',', '{', '}' and line ends). A dot between two digits is a number's (1.5, 00:00:00.5).
+  enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } in = In::kCode;
+  int line = 1;
+  int dots = 0;
+  const std::size_t n = text.size();
+  const auto at = [&](std::size_t i) { return i < n ? text[i] : '\0'; };
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;  // (unterminated: toml++ says so)
+      if (in == In::kCode) dots = 0;
+      continue;
+    }
+    switch (in) {
+      case In::kComment: break;
+      case In::kBasic:
+        if (c == '\\') ++i;  // (a basic string cannot hold a line end)
+        else if (c == '"') in = In::kCode;
+        break;
+      case In::kLiteral:
+        if (c == '\'') in = In::kCode;
+        break;
+      case In::kMultiBasic:
+        if (c == '\\') line += at(++i) == '\n' ? 1 : 0;
+        else if (c == '"' && at(i + 1) == '"' && at(i + 2) == '"') in = In::kCode, i += 2;
+        break;
+      case In::kMultiLiteral:
+        if (c == '\'' && at(i + 1) == '\'' && at(i + 2) == '\'') in = In::kCode, i += 2;
+        break;
+      case In::kCode:
+        if (c == '#') in = In::kComment;
+        else if (c == '"') in = at(i + 1) == '"' && at(i + 2) == '"' ? (i += 2, In::kMultiBasic) : In::kBasic;
+        else if (c == '\'') in = at(i + 1) == '\'' && at(i + 2) == '\'' ? (i += 2, In::kMultiLiteral) : In::kLiteral;
+        else if (c == '=' || c == ',' || c == '{' || c == '}') dots = 0;
+        else if (c == '.' && !(i > 0 && digit(text[i - 1]) && digit(at(i + 1))) && ++dots >= limits.max_key_parts)
+          return TomlBoundsProblem{line, "a dotted key or table header of more than " +
+                                             std::to_string(limits.max_key_parts) + " parts"};
+        break;
+    }
+  }
+  return std::nullopt;
+}
+
 namespace {
+// Control characters (a line end toml++ quotes from the input: "saw 'fals\n'", found by
+// fuzz/scenario_fuzz) become '?': an error is one line, and no raw byte reaches the terminal.
+std::string printable(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+
 std::string format_error(const std::string& file, int line, const std::string& key, const std::string& problem) {
   std::ostringstream s;
-  s << file;
+  s << printable(cut_for_message(file, 256));
   if (line > 0) s << ':' << line;
   s << ": ";
-  if (!key.empty()) s << key << ": ";
-  s << problem;
+  if (!key.empty()) s << printable(cut_for_message(key)) << ": ";
+  s << printable(cut_for_message(problem, 400));
   return s.str();
 }
 
@@ -58,6 +126,8 @@ int TableReader::line_of(const std::string& key) const {
 }
 
 void TableReader::fail(const std::string& key, const std::string& problem) const {
+  doc_->failed_table_ = table_;
+  doc_->failed_key_ = key;
   throw ScenarioError(doc_->file(), line_of(key), key.empty() ? path_ : key_path(key), problem);
 }
 
@@ -201,13 +271,42 @@ std::vector<TableReader> TableReader::tables(const std::string& key) const {
   return out;
 }
 
+namespace {
+// Levenshtein distance, stopping early: only distances up to `limit` matter.
+std::size_t edit_distance(const std::string& a, const std::string& b, std::size_t limit) {
+  if (a.size() > b.size() + limit || b.size() > a.size() + limit) return limit + 1;
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
 void TableReader::reject_unknown_keys() const {
   for (const auto& [k, v] : *table_) {
     const std::string key(k.str());
-    if (!used_->count(key)) {
-      throw ScenarioError(doc_->file(), static_cast<int>(v.source().begin.line), key_path(key),
-                          "unknown key (check the spelling; see scenarios/README.md for the format)");
+    if (used_->count(key)) continue;
+    std::string hint = "check the spelling; see";
+    if (key.size() <= 64) {  // a suggestion for what could be a typo, not for any long string
+      const std::size_t limit = std::max<std::size_t>(1, key.size() / 3);
+      std::size_t best = limit + 1;
+      for (const std::string& known : *used_) {
+        const std::size_t d = edit_distance(key, known, limit);
+        if (d < best) best = d, hint = "did you mean " + known + "? See";
+      }
     }
+    ScenarioError e(doc_->file(), static_cast<int>(v.source().begin.line), key_path(key),
+                    "unknown key (" + hint + " scenarios/README.md for the format)");
+    e.unknown_key_ = true;
+    throw e;
   }
 }
 
@@ -217,18 +316,21 @@ TomlDocument::~TomlDocument() = default;
 TomlDocument::TomlDocument(TomlDocument&&) noexcept = default;
 TomlDocument& TomlDocument::operator=(TomlDocument&&) noexcept = default;
 
-TomlDocument TomlDocument::from_file(const std::string& path) {
-  try {
-    return TomlDocument(std::make_unique<toml::table>(toml::parse_file(path)), path);
-  } catch (const toml::parse_error& e) {
-    const std::string what(e.description());
-    if (e.source().begin.line == 0 || what.find("File could not be opened") != std::string::npos)
-      throw ScenarioError(path, 0, "", "cannot read the file (" + what + ")");
-    throw ScenarioError(path, static_cast<int>(e.source().begin.line), "", "TOML syntax error: " + what);
-  }
+TomlDocument TomlDocument::from_file(const std::string& path, const TomlLimits& limits) {
+  // The size is checked before the file is read, the rest on the text before it is parsed.
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw ScenarioError(path, 0, "", "cannot read the file (" + ec.message() + ")");
+  if (size > limits.max_bytes)
+    throw ScenarioError(path, 0, "", "too large: " + std::to_string(size) + " bytes; at most " + std::to_string(limits.max_bytes));
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw ScenarioError(path, 0, "", "cannot read the file");
+  return from_string(text, path, limits);
 }
 
-TomlDocument TomlDocument::from_string(const std::string& text, const std::string& name) {
+TomlDocument TomlDocument::from_string(const std::string& text, const std::string& name, const TomlLimits& limits) {
+  if (const auto p = toml_bounds_problem(text, limits)) throw ScenarioError(name, p->line, "", "too large or too deep: " + p->problem);
   try {
     return TomlDocument(std::make_unique<toml::table>(toml::parse(text, name)), name);
   } catch (const toml::parse_error& e) {
@@ -237,5 +339,13 @@ TomlDocument TomlDocument::from_string(const std::string& text, const std::strin
 }
 
 TableReader TomlDocument::root() const { return TableReader(*this, *table_, ""); }
+
+bool TomlDocument::erase_failed_key() {
+  if (!failed_table_ || failed_key_.empty() || !failed_table_->contains(failed_key_)) return false;
+  // The tables are this document's own (table_ owns them all); readers hold them as const.
+  const_cast<toml::table*>(failed_table_)->erase(failed_key_);
+  failed_table_ = nullptr;
+  return true;
+}
 
 }  // namespace formsim::sim

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace toml {
@@ -20,7 +21,24 @@ class node;
 
 namespace formsim::sim {
 
-// "<file>:<line>: <key>: <problem>"
+// At most `max_bytes` of `text`, cut on a UTF-8 boundary, with "... (N bytes)" when cut: what an error
+// message may echo of a user's key or value (a 5 MB key must not become a 5 MB error line).
+std::string cut_for_message(std::string_view text, std::size_t max_bytes = 80);
+
+// Bounds checked on a TOML text before it is parsed. toml++ recurses once per part of a dotted key or
+// table header when it builds and destroys the tables: a 100 000-part header overflowed the stack.
+struct TomlLimits {
+  std::size_t max_bytes = 1u << 20;  // 1 MiB: the largest shipped scenario is under 16 KB
+  int max_key_parts = 16;            // parts of one dotted key or header ([a.b.c] has 3)
+};
+// Empty when `text` is within `limits`, else {line, problem}.
+struct TomlBoundsProblem {
+  int line;
+  std::string problem;
+};
+std::optional<TomlBoundsProblem> toml_bounds_problem(std::string_view text, const TomlLimits& limits);
+
+// "<file>:<line>: <key>: <problem>" (key and problem cut to a readable length)
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(const std::string& file, int line, const std::string& key, const std::string& problem);
@@ -28,8 +46,11 @@ class ScenarioError : public std::runtime_error {
   const std::string& key() const { return key_; }
   const std::string& problem() const { return problem_; }
   int line() const { return line_; }
+  bool unknown_key() const { return unknown_key_; }  // thrown by TableReader::reject_unknown_keys
 
  private:
+  friend class TableReader;
+  bool unknown_key_ = false;
   std::string file_;
   std::string key_;
   std::string problem_;
@@ -66,7 +87,8 @@ class TableReader {
 
   // Errors located at this table or one of its keys.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
-  // Reports the first key of this table that no accessor asked for.
+  // Reports the first key of this table that no accessor asked for, with the nearest key that was
+  // asked for when one is close ("did you mean duration_s?").
   void reject_unknown_keys() const;
 
   const std::string& path() const { return path_; }
@@ -82,11 +104,20 @@ class TableReader {
   std::shared_ptr<std::set<std::string>> used_;
 };
 
-// Owns the parsed file. Parse errors become ScenarioError with the parser's line.
+// Owns the parsed file. Parse errors, and texts beyond TomlLimits (checked before parsing), become
+// ScenarioError with the line.
 class TomlDocument {
  public:
-  static TomlDocument from_file(const std::string& path);
-  static TomlDocument from_string(const std::string& text, const std::string& name);
+  // Runs `read` (a reader that ends each table with reject_unknown_keys) so that a misspelt key is
+  // reported before any other problem: when `read` fails on a key's value, that key is left out and
+  // `read` runs again, until it succeeds, fails where nothing can be left out, or meets an unknown key
+  // — which is then the error; otherwise the first error is. (A typo `duraton_s` used to surface as
+  // "steady_state_start_s: must be before duration_s", about the key whose default it left.)
+  template <class Read>
+  auto read_unknown_keys_first(Read&& read) -> decltype(read(*this));
+
+  static TomlDocument from_file(const std::string& path, const TomlLimits& limits = {});
+  static TomlDocument from_string(const std::string& text, const std::string& name, const TomlLimits& limits = {});
   ~TomlDocument();
   TomlDocument(TomlDocument&&) noexcept;
   TomlDocument& operator=(TomlDocument&&) noexcept;
@@ -95,9 +126,31 @@ class TomlDocument {
   const std::string& file() const { return file_; }
 
  private:
+  friend class TableReader;
   TomlDocument(std::unique_ptr<toml::table> table, std::string file);
+  // Removes the key the last TableReader::fail named; false when there is none to remove.
+  bool erase_failed_key();
   std::unique_ptr<toml::table> table_;
   std::string file_;
+  mutable const toml::table* failed_table_ = nullptr;
+  mutable std::string failed_key_;
 };
+
+template <class Read>
+auto TomlDocument::read_unknown_keys_first(Read&& read) -> decltype(read(*this)) {
+  std::optional<ScenarioError> first;
+  for (int pass = 0; pass < 256; ++pass) {  // each pass removes one key; 256 bounds a pathological file
+    try {
+      auto result = read(*this);
+      if (!first) return result;
+      break;
+    } catch (const ScenarioError& e) {
+      if (e.unknown_key()) throw;
+      if (!first) first = e;
+      if (!erase_failed_key()) break;
+    }
+  }
+  throw *first;
+}
 
 }  // namespace formsim::sim

@@ -240,7 +240,7 @@ void run_time(const TimeOptions& o) {
   j["tai_minus_utc_s"] = t.tai_minus_utc_s;
   j["tt_minus_tai_s"] = env::kTtMinusTaiS;
   j["tdb_minus_tt_s"] = env::seconds_between(t.jd_tdb, t.jd_tt);
-  j["tdb_model"] = o.tdb == "seed" ? "seed 000 two-term" : "ERFA eraDtdb";
+  j["tdb_model"] = o.tdb == "seed" ? "Nguyen two-term" : "ERFA eraDtdb";
   j["dut1_s"] = t.dut1_s;
   j["gmst_rad"] = env::gmst_iau2006_rad(t.jd_ut1, t.jd_tt);
   j["gmst_deg"] = env::gmst_iau2006_rad(t.jd_ut1, t.jd_tt) * kRadToDeg;
@@ -283,21 +283,21 @@ void run_site(const SiteOptions& o) {
   j["r_ecef_km"] = vec(r, 1e-3);
   j["geocentric_lat_deg"] = std::atan2(r.z(), std::hypot(r.x(), r.y())) * kRadToDeg;
   j["radius_km"] = r.norm() * 1e-3;
-  j["ellipsoid"] = o.ellipsoid == "seed" ? "seed 000 (a = 6378.1363 km, e = 0.081819221456)" : "WGS-84";
+  j["ellipsoid"] = o.ellipsoid == "seed" ? "Nguyen (a = 6378.1363 km, e = 0.081819221456)" : "WGS-84";
   emit(j, o.text);
 }
 
 void add_site(CLI::App* env_cmd) {
   auto o = std::make_shared<SiteOptions>();
-  CLI::App* cmd = env_cmd->add_subcommand("site", "ECEF site vector of a geodetic position (seed 000 §2.4)");
+  CLI::App* cmd = env_cmd->add_subcommand("site", "ECEF site vector of a geodetic position (Nguyen, §2.4)");
   add_lat(cmd, o->lat, "Geodetic latitude, degrees, north positive")->required();
   add_lon(cmd, o->lon)->required();
   cmd->add_option("--height-km", o->height_km, "Height above the ellipsoid, km (default 0)")
       ->check(in_range(-6000.0, 1e6, "height", "km"));
-  cmd->add_option("--ellipsoid", o->ellipsoid, "wgs84 (default) or seed (R = 6378.1363 km, seed 000)")
+  cmd->add_option("--ellipsoid", o->ellipsoid, "wgs84 (default) or seed (R = 6378.1363 km, Nguyen)")
       ->check(CLI::IsMember({"wgs84", "seed"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 Toronto): formsim env site --lat 43.6532 --lon -79.2832 --height-km 0.076 --ellipsoid seed");
+  cmd->footer("Example (Nguyen, §2.4, Toronto): formsim env site --lat 43.6532 --lon -79.2832 --height-km 0.076 --ellipsoid seed");
   cmd->callback([o] { run_site(*o); });
 }
 
@@ -315,7 +315,7 @@ void run_sun(const SunOptions& o) {
   Eigen::Vector3d unit;
   double distance_au = 0.0;
   if (o.model == "almanac") {
-    const env::SunAlmanac s = env::sun_almanac(t.jd_ut1);  // seed 000 §4.2: T in UT1
+    const env::SunAlmanac s = env::sun_almanac(t.jd_ut1);  // Nguyen, §4.2: T in UT1
     unit = o.frame == "mod" ? s.unit_mod : Eigen::Vector3d(env::mod_from_gcrs(t.jd_tt).transpose() * s.unit_mod);
     distance_au = s.distance_au;
   } else {
@@ -329,7 +329,7 @@ void run_sun(const SunOptions& o) {
   j["position_km"] = vec(unit, distance_au * env::kAstronomicalUnitM * 1e-3);
   j["ra_deg"] = env::wrap_two_pi(std::atan2(unit.y(), unit.x())) * kRadToDeg;
   j["dec_deg"] = std::asin(unit.z()) * kRadToDeg;
-  j["model"] = o.model == "almanac" ? "almanac (seed 000 §4.2)" : "precise (ERFA eraEpv00, apparent)";
+  j["model"] = o.model == "almanac" ? "almanac (Nguyen, §4.2)" : "precise (ERFA eraEpv00, apparent)";
   j["frame"] = o.frame == "mod" ? "MOD (mean equator and equinox of date)" : "GCRS";
   emit(j, o.text);
 }
@@ -339,12 +339,12 @@ void add_sun(CLI::App* env_cmd) {
   CLI::App* cmd = env_cmd->add_subcommand("sun", "Earth-to-Sun direction and distance");
   add_utc(cmd, o->utc)->required();
   add_dut1(cmd, o->dut1);
-  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (seed 000, 0.01 deg)")
+  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (Nguyen, 0.01 deg)")
       ->check(CLI::IsMember({"precise", "almanac"}));
   cmd->add_option("--frame", o->frame, "gcrs (default) or mod (mean of date, the Almanac's own)")
       ->check(CLI::IsMember({"gcrs", "mod"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 §4.3): formsim env sun --utc 2006-04-02T00:00:00 --model almanac --frame mod");
+  cmd->footer("Example (Nguyen, §4.3): formsim env sun --utc 2006-04-02T00:00:00 --model almanac --frame mod");
   cmd->callback([o] { run_sun(*o); });
 }
 
@@ -390,10 +390,10 @@ void add_altaz(CLI::App* env_cmd) {
   cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (default 0)")
       ->check(in_range(-1.0, 1e5, "height", "km"));
   cmd->add_option("--model", o->model,
-                  "precise (ERFA, default), almanac (seed 000 + IAU-82 GMST) or answers (seed 002 §3.3)")
+                  "precise (ERFA, default), almanac (Nguyen + IAU-82 GMST) or answers (Pillet, §3.3)")
       ->check(CLI::IsMember({"precise", "almanac", "answers"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 002, Tallinn): formsim env sun-altaz --utc 2017-05-11T18:00:00 --lat 59.395884 --lon 24.671431");
+  cmd->footer("Example (Pillet, Tallinn): formsim env sun-altaz --utc 2017-05-11T18:00:00 --lat 59.395884 --lon 24.671431");
   cmd->callback([o] { run_altaz(*o); });
 }
 
@@ -474,7 +474,7 @@ void run_moon(const MoonOptions& o) {
   j["illuminated_percent_seed"] = phase.illuminated_percent_seed;
   j["sun_moon_earth_angle_deg"] = phase.sun_moon_earth_angle_rad * kRadToDeg;
   j["phase_name"] = env::to_string(phase.name);
-  j["model"] = o.model == "almanac" ? "almanac (seed 000 §5.2, corrected)" : "precise (ERFA eraMoon98)";
+  j["model"] = o.model == "almanac" ? "almanac (Nguyen, §5.2, corrected)" : "precise (ERFA eraMoon98)";
   j["frame"] = o.frame == "mod" ? "MOD (mean equator and equinox of date)" : "GCRS";
   j["conventions"] = "phase_angle = ecliptic longitude Moon - Sun (0 new, 90 first quarter); "
                      "illuminated_percent = 100 (1 + cos i)/2, i = Sun-Moon-Earth angle; "
@@ -487,12 +487,12 @@ void add_moon(CLI::App* env_cmd) {
   CLI::App* cmd = env_cmd->add_subcommand("moon", "Earth-to-Moon vector, distance and phase");
   add_utc(cmd, o->utc)->required();
   add_dut1(cmd, o->dut1);
-  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (seed 000, 0.3 deg)")
+  cmd->add_option("--model", o->model, "precise (ERFA, default) or almanac (Nguyen, 0.3 deg)")
       ->check(CLI::IsMember({"precise", "almanac"}));
   cmd->add_option("--frame", o->frame, "gcrs (default) or mod (mean of date, the Almanac's own)")
       ->check(CLI::IsMember({"gcrs", "mod"}));
   add_common(cmd, *o);
-  cmd->footer("Example (seed 000 §5.3): formsim env moon --utc 2020-04-03T00:00:00 --model almanac");
+  cmd->footer("Example (Nguyen, §5.3): formsim env moon --utc 2020-04-03T00:00:00 --model almanac");
   cmd->callback([o] { run_moon(*o); });
 }
 
@@ -503,13 +503,13 @@ struct IgrfOptions : Common {
   double year = 0.0;
   double lat = 0.0;
   double lon = 0.0;
-  double alt_km = 0.0;
+  double height_km = 0.0;
   double radius_km = 0.0;
   bool geocentric = false;
   std::string file;
   CLI::Option* utc_opt = nullptr;
   CLI::Option* year_opt = nullptr;
-  CLI::Option* alt_opt = nullptr;
+  CLI::Option* height_opt = nullptr;
   CLI::Option* radius_opt = nullptr;
 };
 
@@ -522,14 +522,14 @@ void run_igrf(const IgrfOptions& o) {
   if (o.geocentric && o.radius_opt->count() == 0) {
     bad("--radius-km", "--geocentric needs the geocentric radius --radius-km");
   }
-  if (o.geocentric && o.alt_opt->count() > 0) {
-    bad("--alt-km", "with --geocentric give --radius-km, not --alt-km");
+  if (o.geocentric && o.height_opt->count() > 0) {
+    bad("--height-km", "with --geocentric give --radius-km, not --height-km");
   }
-  if (!o.geocentric && o.alt_opt->count() == 0) {
-    bad("--alt-km", "the height above the WGS-84 ellipsoid is required (or use --geocentric --radius-km)");
+  if (!o.geocentric && o.height_opt->count() == 0) {
+    bad("--height-km", "the height above the WGS-84 ellipsoid is required (or use --geocentric --radius-km)");
   }
   if (!o.geocentric && o.radius_opt->count() > 0) {
-    bad("--radius-km", "--radius-km needs --geocentric (geodetic positions take --alt-km)");
+    bad("--radius-km", "--radius-km needs --geocentric (geodetic positions take --height-km)");
   }
   env::CalendarDateTime utc;
   double year = o.year;
@@ -543,7 +543,7 @@ void run_igrf(const IgrfOptions& o) {
   const double lon = o.lon * kDegToRad;
   const env::MagneticField b = o.geocentric
                                    ? for_option("--radius-km", [&] { return field.geocentric(lat, lon, o.radius_km * 1e3); })
-                                   : for_option("--alt-km", [&] { return field.geodetic(lat, lon, o.alt_km * 1e3); });
+                                   : for_option("--height-km", [&] { return field.geodetic(lat, lon, o.height_km * 1e3); });
   json j;
   j["north_nT"] = b.north_nT;
   j["east_nT"] = b.east_nT;
@@ -557,7 +557,7 @@ void run_igrf(const IgrfOptions& o) {
   const Eigen::Vector3d r_ecef =
       o.geocentric ? Eigen::Vector3d(o.radius_km * 1e3 * std::cos(lat) * std::cos(lon),
                                      o.radius_km * 1e3 * std::cos(lat) * std::sin(lon), o.radius_km * 1e3 * std::sin(lat))
-                   : env::site_position_ecef_m(env::Geodetic{lat, lon, o.alt_km * 1e3}, env::kWgs84);
+                   : env::site_position_ecef_m(env::Geodetic{lat, lon, o.height_km * 1e3}, env::kWgs84);
   const Eigen::Vector3d b_ecef = field.field_ecef_nT(r_ecef);
   j["field_ecef_nT"] = vec(b_ecef);
   if (have_utc && utc.year >= 1960) {
@@ -580,7 +580,7 @@ void add_igrf(CLI::App* env_cmd) {
   add_lon(cmd, o->lon)->required();
   // Finite and bounded (1e6 km, 157 Earth radii: far beyond where an internal-field model means
   // anything); below the surface is the model's own error, which names the height.
-  o->alt_opt = cmd->add_option("--alt-km", o->alt_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
+  o->height_opt = cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
                    ->check(in_range(-1e6, 1e6, "height", "km"));
   o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric)")
                       ->check(in_range(0.0, 1e6, "radius", "km"));
@@ -588,7 +588,7 @@ void add_igrf(CLI::App* env_cmd) {
   cmd->add_option("--file", o->file, "Read the IAGA coefficient table from this file instead of the embedded one")
       ->check(CLI::ExistingFile);
   add_common(cmd, *o);
-  cmd->footer("Example: formsim env igrf --year 2025.0 --lat 45 --lon -75 --alt-km 0");
+  cmd->footer("Example: formsim env igrf --year 2025.0 --lat 45 --lon -75 --height-km 0");
   cmd->callback([o] { run_igrf(*o); });
 }
 
@@ -627,7 +627,7 @@ void add_eclipse(CLI::App* env_cmd) {
   add_common(cmd, *o);
   cmd->footer(
       "in_shadow: some of the solar disk is hidden (penumbra, umbra or antumbra); occulted_seed001: the\n"
-      "seed-001 eq. 11 point-Sun test. Example: formsim env eclipse --utc 2022-03-20T12:00:00 --r-eci-km=-7000,0,0");
+      "Santos, eq. 11 point-Sun test. Example: formsim env eclipse --utc 2022-03-20T12:00:00 --r-eci-km=-7000,0,0");
   cmd->callback([o] { run_eclipse(*o); });
 }
 
@@ -665,13 +665,13 @@ void run_orbit(const OrbitOptions& o) {
   env::OrbitState s0 = env::seed001_initial_state();
   const bool have_state = !o.r_km.empty() || !o.v_km_s.empty();
   if (have_state && !o.elements.empty()) {
-    bad("--elements", "give either --elements or --r-km/--v-km-s, not both");
+    bad("--elements", "give either --elements or --r-eci-km/--v-eci-km-s, not both");
   }
   if (have_state) {
     if (o.r_km.empty() || o.v_km_s.empty()) {
-      bad(o.r_km.empty() ? "--r-km" : "--v-km-s", "a state needs both --r-km and --v-km-s");
+      bad(o.r_km.empty() ? "--r-eci-km" : "--v-eci-km-s", "a state needs both --r-eci-km and --v-eci-km-s");
     }
-    s0 = env::OrbitState{parse_vector3("--r-km", o.r_km) * 1e3, parse_vector3("--v-km-s", o.v_km_s) * 1e3};
+    s0 = env::OrbitState{parse_vector3("--r-eci-km", o.r_km) * 1e3, parse_vector3("--v-eci-km-s", o.v_km_s) * 1e3};
   }
   if (!o.elements.empty()) {
     std::vector<double> v;
@@ -696,7 +696,7 @@ void run_orbit(const OrbitOptions& o) {
   env::GravityModel gravity;
   gravity.j2 = o.j2;
   json j;
-  j["initial"] = for_option(have_state ? "--r-km" : "--elements", [&] { return describe(s0, gravity); });
+  j["initial"] = for_option(have_state ? "--r-eci-km" : "--elements", [&] { return describe(s0, gravity); });
   if (o.dt_s != 0.0) {
     env::OrbitState s1;
     long steps = 0;
@@ -724,7 +724,7 @@ void run_orbit(const OrbitOptions& o) {
     j["steps"] = steps;
     j["final"] = describe(s1, gravity);
   }
-  j["gravity"] = o.j2 ? "point mass + J2 (z = figure axis)" : "point mass (seed 001 eq. 10)";
+  j["gravity"] = o.j2 ? "point mass + J2 (z = figure axis)" : "point mass (Santos, eq. 10)";
   j["frame"] = "ECI (GCRS), km and km/s";
   emit(j, o.text);
 }
@@ -732,9 +732,9 @@ void run_orbit(const OrbitOptions& o) {
 void add_orbit(CLI::App* env_cmd) {
   auto o = std::make_shared<OrbitOptions>();
   CLI::App* cmd = env_cmd->add_subcommand(
-      "orbit", "Elements <-> state and propagation (default state: seed 001, r = [0, 9400, 0] km, v = [6.4, 0, 0] km/s)");
-  cmd->add_option("--r-km", o->r_km, "ECI position, km: X,Y,Z (write --r-km=-7000,0,0 when X < 0)");
-  cmd->add_option("--v-km-s", o->v_km_s, "ECI velocity, km/s: X,Y,Z");
+      "orbit", "Elements <-> state and propagation (default state: Santos, r = [0, 9400, 0] km, v = [6.4, 0, 0] km/s)");
+  cmd->add_option("--r-eci-km", o->r_km, "ECI position, km: X,Y,Z (write --r-eci-km=-7000,0,0 when X < 0)");
+  cmd->add_option("--v-eci-km-s", o->v_km_s, "ECI velocity, km/s: X,Y,Z");
   cmd->add_option("--elements", o->elements, "a_km,e,i_deg,raan_deg,argp_deg,nu_deg instead of a state");
   cmd->add_option("--dt-s", o->dt_s, "Propagate by this many seconds (either sign)")
       ->check(in_range(-1e10, 1e10, "duration", "s"));
@@ -743,7 +743,7 @@ void add_orbit(CLI::App* env_cmd) {
   cmd->add_flag("--j2", o->j2, "Add the J2 zonal term (rk4 and adaptive)");
   cmd->add_option("--step-s", o->step_s, "RK4 step, s (default 10)")->check(in_range(1e-3, 1e5, "step", "s"));
   add_common(cmd, *o);
-  cmd->footer("Example: formsim env orbit --dt-s 8625.494 (one period of the seed-001 orbit)");
+  cmd->footer("Example: formsim env orbit --dt-s 8625.494 (one period of the Santos orbit)");
   cmd->callback([o] { run_orbit(*o); });
 }
 

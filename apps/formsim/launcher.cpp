@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/cli/cli.hpp"
 #include "sim/runner.hpp"
 #include "sim/summary.hpp"
 
@@ -447,7 +448,7 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->capture_default_str()
       ->group(group);
   run.add_option("--domain", o.domain, "DDS domain id (default: the first free one of 10..59, locked for the run)")
-      ->check(CLI::Range(0, 232))
+      ->transform(cli::decimal_range(0, 232))
       ->group(group);
   run.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml for every process (config/README.md)")
       ->check(CLI::ExistingDirectory)
@@ -497,7 +498,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {
     a.insert(a.end(), {"--scenario", scenario_path, "--dds", vendor, "--domain", std::to_string(domain.domain()), "--out", out_dir,
                        "--startup-timeout", exact(o.startup_timeout_s), "--heartbeat-period",
-                       exact(o.heartbeat_period_s)});
+                       exact(o.heartbeat_period_s), "--max-telemetry-gb", exact(o.max_telemetry_gb)});
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };

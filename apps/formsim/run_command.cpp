@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,7 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli/cli.hpp"
 #include "apps/formsim/launcher.hpp"
+#include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
@@ -40,22 +43,32 @@ struct RunOptions {
   bool inprocess = false;
   long long seed = -1;  // -1: the scenario's
   int monte_carlo = 0;
+  double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
   bool no_plots = false;
-  std::string python;       // empty: from plot_run.python next to the executable, else python3
-  std::string plot_script;  // empty: plot_run.py next to the executable
+  std::string python;       // empty: from plot_run.python (data_file), else python3
+  std::string plot_script;  // empty: plot_run.py (data_file)
   LauncherOptions launcher;  // without --inprocess (apps/formsim/launcher.hpp)
 };
 
-// The directory of this executable (/proc/self/exe), where the build copies plot_run.py and
-// records the Python interpreter CMake found (plot_run.python).
+// The directory of this executable (/proc/self/exe).
 fs::path executable_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::path() : exe.parent_path();
 }
 
+// plot_run.py and plot_run.python (the Python interpreter CMake found): next to the executable in a
+// build tree, in ../share/formsim/ in an installed one (cmake --install, the .deb). Found relative to
+// the executable, so `P/bin/formsim run` works from any directory.
+fs::path data_file(const std::string& name) {
+  const fs::path beside = executable_dir() / name;
+  const fs::path installed = executable_dir().parent_path() / "share" / "formsim" / name;
+  std::error_code ec;
+  return fs::is_regular_file(beside, ec) || !fs::is_regular_file(installed, ec) ? beside : installed;
+}
+
 std::string default_python() {
-  const fs::path f = executable_dir() / "plot_run.python";
+  const fs::path f = data_file("plot_run.python");
   std::ifstream in(f);
   std::string line;
   if (in && std::getline(in, line) && !line.empty()) return line;
@@ -65,7 +78,7 @@ std::string default_python() {
 // Runs python plot_run.py OUT; returns its exit status (or -1 if it could not start).
 int run_plots(const RunOptions& o, const std::string& out_dir) {
   const std::string python = o.python.empty() ? default_python() : o.python;
-  const std::string script = o.plot_script.empty() ? (executable_dir() / "plot_run.py").string() : o.plot_script;
+  const std::string script = o.plot_script.empty() ? data_file("plot_run.py").string() : o.plot_script;
   if (!fs::is_regular_file(script)) {
     std::cerr << "formsim run: warning: no plots: plot script " << script << " not found (--plot-script)\n";
     return -1;
@@ -149,6 +162,11 @@ void run(RunOptions o) {
     throw std::invalid_argument(o.scenario + " has no [coordinator]: run it with --inprocess (one process), or add a "
                                 "[coordinator] table to run it as a formation, one process per vehicle over DDS");
   if (o.out.empty() && o.inprocess) throw std::invalid_argument("--out: required with --inprocess");
+  try {
+    sim::check_telemetry_budget(sc, o.monte_carlo > 0 ? static_cast<std::uint64_t>(o.monte_carlo) : 1, o.max_telemetry_gb);
+  } catch (const sim::ScenarioError& e) {
+    throw std::invalid_argument(e.what());
+  }
   if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
   const bool tty = isatty(STDERR_FILENO) == 1;
   std::error_code ec;
@@ -157,6 +175,7 @@ void run(RunOptions o) {
 
   if (!o.inprocess) {  // one process per vehicle plus the coordinator, over DDS
     if (o.monte_carlo > 0) throw std::invalid_argument("--monte-carlo: needs --inprocess");
+    o.launcher.max_telemetry_gb = o.max_telemetry_gb;
     const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, tty);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
@@ -198,12 +217,16 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "Scenario file (TOML; format in scenarios/README.md)")->required();
   cmd->add_flag("--inprocess", o->inprocess, "Run every vehicle and the coordinator in this process (default: one process each, over DDS)");
   cmd->add_option("--out", o->out, "Output directory: telemetry/, summary.json, plots/ (required with --inprocess; else default out/<scenario name>)");
-  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->check(CLI::Range(0LL, 9223372036854775807LL));
+  cmd->add_option("--seed", o->seed, "Override the scenario's seed")->transform(cli::decimal_range(0, INT64_MAX));
   cmd->add_option("--monte-carlo", o->monte_carlo, "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean and spread")
-      ->check(CLI::Range(1, 100000));
+      ->transform(cli::decimal_range(1, 100000));
+  cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
+                  "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_run.py");
   cmd->add_option("--python", o->python, "Python interpreter with matplotlib for the plots (default: the one found at build time)");
-  cmd->add_option("--plot-script", o->plot_script, "Plot script (default: plot_run.py next to this executable)");
+  cmd->add_option("--plot-script", o->plot_script,
+                  "Plot script (default: plot_run.py next to this executable, or in ../share/formsim/)");
   add_launcher_options(*cmd, o->launcher);
   cmd->footer(
       "Examples:\n"

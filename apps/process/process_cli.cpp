@@ -1,12 +1,15 @@
 #include "apps/process/process_cli.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "apps/cli/cli.hpp"
 #include "formsim/version.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/types.hpp"
+#include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/toml_reader.hpp"
 
@@ -16,21 +19,23 @@ namespace fs = std::filesystem;
 
 void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help) {
   app.set_version_flag("--version", program + " " + formsim::kVersion);
-  app.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
-  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  cli::add_config_option(app, "Read options from a TOML file (keys are the long option names)");
   app.add_option("--scenario", o.scenario, "Scenario file (TOML, scenarios/README.md); every process of a run loads the same")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--dds", o.dds, "DDS vendor of this process")->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->check(CLI::Range(0, 232))
+  app.add_option("--domain", o.domain, "DDS domain id; every process of one run uses the same")->transform(cli::decimal_range(0, 232))
       ->capture_default_str();
   app.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
                                                "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", o.out, "Output folder: " + outputs_help + " (default out/<scenario name>)");
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
-      ->check(CLI::Range(0LL, 9223372036854775807LL));
+      ->transform(cli::decimal_range(0, INT64_MAX));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
       ->check(CLI::Range(0.001, 10.0))->capture_default_str();
+  app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
+                 "Refuse a run whose telemetry (all processes) could exceed this many GB (an upper bound)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {
@@ -38,7 +43,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, cons
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << program << ": " << e.what() << " (see " << program << " --help)\n";
+    std::cerr << program << ": " << cli::one_line(e.what()) << " (see " << program << " --help)\n";
     return kExitBadInput;
   }
   return std::nullopt;
@@ -53,6 +58,12 @@ std::optional<sim::Scenario> load_run_scenario(ProcessOptions& o, const std::str
     return std::nullopt;
   }
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
+  try {
+    sim::check_telemetry_budget(sc, 1, o.max_telemetry_gb);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
   if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
   if (sc.vehicles.size() > messaging::kMaxFormationVehicles) {
     std::cerr << program << ": " << o.scenario << " has " << sc.vehicles.size()
