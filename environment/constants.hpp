@@ -44,5 +44,8 @@ inline constexpr double kWgs84Flattening = 1.0 / 298.257223563;
 
 // ---- geomagnetism ----
 inline constexpr double kIgrfReferenceRadiusM = 6371200.0;  // IGRF reference sphere, 6371.2 km
+// Core-mantle boundary, ≈ 3 485 km (PREM 3 480 km): an internal-field potential model has no
+// meaning below it (its sources are there); the IGRF functions refuse radii below this.
+inline constexpr double kCoreRadiusM = 3485000.0;
 
 }  // namespace formsim::environment

@@ -65,17 +65,24 @@ double parse_number(const std::string& token, std::string_view source, int line_
   return v;
 }
 
-void check_surface(double radius_m, double geocentric_latitude_rad) {
-  constexpr double kRoundOffM = 1e-3;
-  const double surface = ellipsoid_radius_m(geocentric_latitude_rad, kWgs84);
-  if (!(radius_m >= surface - kRoundOffM)) {
-    throw std::out_of_range("radius " + detail::format_number(radius_m / 1000.0) + " km is below the WGS-84 surface (" +
-                            detail::format_number(surface / 1000.0) +
-                            " km at this latitude); IGRF is a model of the field above the surface");
+// The potential field holds down to its sources: refuse only the core and non-finite input.
+void check_radius(double radius_m, double longitude_rad) {
+  if (!std::isfinite(radius_m) || !std::isfinite(longitude_rad)) {
+    throw std::out_of_range("position is not finite");
+  }
+  if (!(radius_m >= kCoreRadiusM)) {
+    throw std::out_of_range("radius " + detail::format_number(radius_m / 1000.0) + " km is below the core-mantle boundary (" +
+                            detail::format_number(kCoreRadiusM / 1000.0) +
+                            " km); IGRF models the field of sources inside it");
   }
 }
 
 }  // namespace
+
+bool below_ellipsoid(double geocentric_latitude_rad, double radius_m) {
+  constexpr double kRoundOffM = 1e-3;
+  return radius_m < ellipsoid_radius_m(geocentric_latitude_rad, kWgs84) - kRoundOffM;
+}
 
 // ---------------------------------------------------------------- MagneticField
 
@@ -199,7 +206,7 @@ MagneticField IgrfField::geocentric(double latitude_rad, double longitude_rad, d
   if (!(std::fabs(latitude_rad) <= kHalfPi)) {
     throw std::out_of_range("latitude " + detail::format_number(latitude_rad * kRadToDeg) + "° outside [−90°, 90°]");
   }
-  check_surface(radius_m, latitude_rad);
+  check_radius(radius_m, longitude_rad);
   const SphericalField s = synthesize(radius_m, kHalfPi - latitude_rad, longitude_rad);
   return MagneticField{-s.b_theta_nT, s.b_phi_nT, -s.b_r_nT};
 }
@@ -208,13 +215,13 @@ MagneticField IgrfField::geodetic(double latitude_rad, double longitude_rad, dou
   if (!(std::fabs(latitude_rad) <= kHalfPi)) {
     throw std::out_of_range("latitude " + detail::format_number(latitude_rad * kRadToDeg) + "° outside [−90°, 90°]");
   }
-  if (!(height_m >= 0.0)) {
-    throw std::out_of_range("height " + detail::format_number(height_m / 1000.0) +
-                            " km is below the WGS-84 surface; IGRF is a model of the field above the surface");
+  if (!std::isfinite(height_m)) {
+    throw std::out_of_range("height is not finite");
   }
   const Eigen::Vector3d r = site_position_ecef_m(Geodetic{latitude_rad, longitude_rad, height_m}, kWgs84);
   const double rho = std::hypot(r.x(), r.y());
   const double radius = r.norm();
+  check_radius(radius, longitude_rad);
   const double lat_c = std::atan2(r.z(), rho);
   const SphericalField s = synthesize(radius, kHalfPi - lat_c, longitude_rad);
   // Rotate the spherical NED about East by ψ = φ_gd − φ_gc into the geodetic NED.
@@ -228,11 +235,8 @@ MagneticField IgrfField::geodetic(double latitude_rad, double longitude_rad, dou
 Eigen::Vector3d IgrfField::field_ecef_nT(const Eigen::Vector3d& r_ecef_m) const {
   const double rho = std::hypot(r_ecef_m.x(), r_ecef_m.y());
   const double radius = r_ecef_m.norm();
-  if (!(radius > 0.0)) {
-    throw std::out_of_range("r_ecef_m: the Earth's centre is below the surface");
-  }
+  check_radius(radius, 0.0);
   const double colat = std::atan2(rho, r_ecef_m.z());
-  check_surface(radius, kHalfPi - colat);
   const double lon = std::atan2(r_ecef_m.y(), r_ecef_m.x());
   const SphericalField s = synthesize(radius, colat, lon);
   const double ct = std::cos(colat);

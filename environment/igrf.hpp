@@ -13,7 +13,10 @@
 // (The seed also prints (a/r)ⁿ⁻¹ in V, m up to k, and calls r, θ, φ geodetic: they are geocentric.)
 // North = −B_θ, East = B_φ, Down = −B_r. Time: the 5-year models are interpolated linearly; after
 // the last model (2025.0) its secular variation is applied, up to 2030.0. Outside [1900, 2030]
-// and below the WGS-84 surface the functions throw std::out_of_range (no extrapolation).
+// the functions throw std::out_of_range (no extrapolation). The field is a potential field valid
+// down to the core: points below the WGS-84 surface (the reference sphere 6371.2 km itself lies
+// below it at low latitudes) are evaluated; only radii below kCoreRadiusM (≈ 3 485 km) or
+// non-finite inputs are refused. `below_ellipsoid` lets a caller flag such points.
 //
 // Typical use: `IgrfModel model = IgrfModel::igrf14();` once, then `model.at(year)` per date (cheap)
 // and evaluate the returned IgrfField (const, thread-safe, no allocation).
@@ -43,6 +46,10 @@ struct MagneticField {
 };
 
 // Spherical components (what the synthesis gives), nT.
+// True when the geocentric radius lies below the WGS-84 surface at that geocentric latitude
+// (1 mm tolerance for round-off): such a point is evaluated but worth flagging to a user.
+bool below_ellipsoid(double geocentric_latitude_rad, double radius_m);
+
 struct SphericalField {
   double b_r_nT = 0.0;
   double b_theta_nT = 0.0;
@@ -54,11 +61,12 @@ class IgrfField {
  public:
   double decimal_year() const { return decimal_year_; }
 
-  // Geodetic (WGS-84) latitude, east longitude, height above the ellipsoid; NED in the local
-  // geodetic frame. Throws out_of_range for a height below 0 or |latitude| > π/2.
+  // Geodetic (WGS-84) latitude, east longitude, height above the ellipsoid (negative below it);
+  // NED in the local geodetic frame. Throws out_of_range for |latitude| > π/2, a non-finite input
+  // or a point inside the core (radius < kCoreRadiusM).
   MagneticField geodetic(double latitude_rad, double longitude_rad, double height_m) const;
   // Geocentric latitude, longitude and radius; NED in the local spherical frame. Throws
-  // out_of_range below the WGS-84 surface (1 mm tolerance for round-off).
+  // out_of_range as geodetic() does (radius < kCoreRadiusM, non-finite, |latitude| > π/2).
   MagneticField geocentric(double latitude_rad, double longitude_rad, double radius_m) const;
   // Field vector in ECEF (ITRS) at an ECEF position; in ECI at an ECI position given the rotation
   // ecef_from_eci at that instant (e.g. itrs_from_gcrs or ecef_from_eci_simple).

@@ -560,6 +560,11 @@ void run_igrf(const IgrfOptions& o) {
                    : env::site_position_ecef_m(env::Geodetic{lat, lon, o.height_km * 1e3}, env::kWgs84);
   const Eigen::Vector3d b_ecef = field.field_ecef_nT(r_ecef);
   j["field_ecef_nT"] = vec(b_ecef);
+  // Below the ellipsoid is evaluated (the potential holds down to the core) and flagged here.
+  const double lat_c = std::atan2(r_ecef.z(), std::hypot(r_ecef.x(), r_ecef.y()));
+  j["below_ellipsoid"] = env::below_ellipsoid(lat_c, r_ecef.norm());
+  j["height_above_ellipsoid_km"] = env::geodetic_from_ecef(r_ecef, env::kWgs84).height_m * 1e-3;
+  j["radius_km"] = r_ecef.norm() * 1e-3;
   if (have_utc && utc.year >= 1960) {
     const env::TimeScales t = for_option("--utc", [&] { return env::time_scales_from_utc(utc); });
     const Eigen::Matrix3d itrs_from_gcrs = env::itrs_from_gcrs(t.jd_tt, t.jd_ut1);
@@ -579,16 +584,17 @@ void add_igrf(CLI::App* env_cmd) {
   add_lat(cmd, o->lat, "Latitude, degrees, north positive (geodetic; geocentric with --geocentric)")->required();
   add_lon(cmd, o->lon)->required();
   // Finite and bounded (1e6 km, 157 Earth radii: far beyond where an internal-field model means
-  // anything); below the surface is the model's own error, which names the height.
-  o->height_opt = cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (>= 0)")
+  // anything); inside the core is the model's own error. Below the ellipsoid is answered, flagged.
+  o->height_opt = cmd->add_option("--height-km", o->height_km, "Height above the WGS-84 ellipsoid, km (below it: flagged)")
                    ->check(in_range(-1e6, 1e6, "height", "km"));
-  o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric)")
+  o->radius_opt = cmd->add_option("--radius-km", o->radius_km, "Geocentric radius, km (with --geocentric; >= 3485, the core)")
                       ->check(in_range(0.0, 1e6, "radius", "km"));
   cmd->add_flag("--geocentric", o->geocentric, "Latitude is geocentric and the position a radius; NED spherical");
   cmd->add_option("--file", o->file, "Read the IAGA coefficient table from this file instead of the embedded one")
       ->check(CLI::ExistingFile);
   add_common(cmd, *o);
-  cmd->footer("Example: formsim env igrf --year 2025.0 --lat 45 --lon -75 --height-km 0");
+  cmd->footer("Examples: formsim env igrf --year 2025.0 --lat 45 --lon -75 --height-km 0\n"
+              "          formsim env igrf --geocentric --radius-km 6371.2 --lat 0 --lon 0 --year 2000");
   cmd->callback([o] { run_igrf(*o); });
 }
 

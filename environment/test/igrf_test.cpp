@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -56,13 +57,12 @@ TEST(IgrfReference, BritishGeologicalSurveyTestValues) {
     EXPECT_NEAR(s.b_phi_nT, c.y, tol) << c.year;
     EXPECT_NEAR(-s.b_r_nT, c.z, tol) << c.year;
     worst = std::fmax(worst, std::fabs(-s.b_theta_nT - c.x));
-    if (c.r_km >= 6400) {  // above the surface: the checked API gives the same
-      const MagneticField m = f.geocentric((90.0 - c.colat_deg) * kDegToRad, c.lon_deg * kDegToRad, c.r_km * 1e3);
-      EXPECT_NEAR(m.north_nT, -s.b_theta_nT, 1e-9);
-      EXPECT_NEAR(m.down_nT, -s.b_r_nT, 1e-9);
-    } else {
-      EXPECT_THROW(f.geocentric((90.0 - c.colat_deg) * kDegToRad, c.lon_deg * kDegToRad, c.r_km * 1e3), std::out_of_range);
-    }
+    // The checked API gives the same, also below the surface (1900, 1915), where it is flagged.
+    const double lat = (90.0 - c.colat_deg) * kDegToRad;
+    const MagneticField m = f.geocentric(lat, c.lon_deg * kDegToRad, c.r_km * 1e3);
+    EXPECT_NEAR(m.north_nT, -s.b_theta_nT, 1e-9);
+    EXPECT_NEAR(m.down_nT, -s.b_r_nT, 1e-9);
+    EXPECT_EQ(below_ellipsoid(lat, c.r_km * 1e3), c.r_km < 6400) << c.year;
   }
   RecordProperty("max_north_error_nT", std::to_string(worst));
 }
@@ -135,6 +135,29 @@ TEST(IgrfReference, Igrf14synGeocentricAndGeodetic) {
   }
   RecordProperty("rows", static_cast<int>(sizeof(kSynRows) / sizeof(kSynRows[0])));
   RecordProperty("max_component_error_nT", std::to_string(worst));
+}
+
+TEST(Igrf, ReferenceSphereGeocentricAgreesWithGeodeticPath) {
+  // On the reference sphere r = 6371.2 km (below the ellipsoid except near the poles), the
+  // geocentric path and the geodetic path at the same ECEF point (negative height) must give the
+  // same field once the geodetic NED is rotated by ψ = φ_gd − φ_gc into the spherical NED. Both
+  // call the same synthesis: the difference is the round trip ECEF → geodetic → ECEF (≈ 1e-9 m)
+  // and the rotation, far below 1e-6 nT; 1e-6 nT leaves room for the trigonometry.
+  const IgrfField f = model().at(2000.0);
+  for (double lat_c_deg : {0.0, 30.0, -45.0, 60.0, 89.0}) {
+    const double lat_c = lat_c_deg * kDegToRad;
+    const double lon = 0.7;
+    const double r = kIgrfReferenceRadiusM;
+    const Eigen::Vector3d p(r * std::cos(lat_c) * std::cos(lon), r * std::cos(lat_c) * std::sin(lon), r * std::sin(lat_c));
+    const Geodetic g = geodetic_from_ecef(p, kWgs84);
+    const MagneticField gc = f.geocentric(lat_c, lon, r);
+    const MagneticField gd = f.geodetic(g.latitude_rad, g.longitude_rad, g.height_m);
+    const double psi = g.latitude_rad - lat_c;
+    EXPECT_NEAR(gd.north_nT * std::cos(psi) - gd.down_nT * std::sin(psi), gc.north_nT, 1e-6) << lat_c_deg;
+    EXPECT_NEAR(gd.east_nT, gc.east_nT, 1e-6) << lat_c_deg;
+    EXPECT_NEAR(gd.north_nT * std::sin(psi) + gd.down_nT * std::cos(psi), gc.down_nT, 1e-6) << lat_c_deg;
+    EXPECT_EQ(below_ellipsoid(lat_c, r), std::fabs(lat_c_deg) < 34.7) << lat_c_deg;  // r_ell = 6371.2 km at 34.7°
+  }
 }
 
 // ---------------------------------------------------------------- designed second check
@@ -256,13 +279,22 @@ TEST(Igrf, ValidityLimitsAreErrors) {
   EXPECT_THROW(model().at(1850.0), std::out_of_range);
   EXPECT_THROW(model().at(2030.01), std::out_of_range);
   const IgrfField f = model().at(2020.0);
-  EXPECT_THROW(f.geodetic(0.1, 0.2, -100e3), std::out_of_range);
-  EXPECT_THROW(f.geodetic(0.1, 0.2, -1.0), std::out_of_range);
+  // Below the ellipsoid is evaluated (a potential field down to its sources); the core is refused.
+  EXPECT_NO_THROW(f.geodetic(0.1, 0.2, -100e3));
   EXPECT_NO_THROW(f.geodetic(0.1, 0.2, 0.0));
+  EXPECT_THROW(f.geodetic(0.1, 0.2, -2900e3), std::out_of_range);  // r ≈ 3 478 km < 3 485 km
   EXPECT_THROW(f.geodetic(1.7, 0.2, 0.0), std::out_of_range);
-  EXPECT_THROW(f.geocentric(0.0, 0.0, 6370e3), std::out_of_range);  // equator: surface 6378.137 km
-  EXPECT_NO_THROW(f.geocentric(kHalfPi, 0.0, 6357e3));               // pole: surface 6356.752 km
-  EXPECT_THROW(f.field_ecef_nT(Eigen::Vector3d(6.0e6, 0.0, 0.0)), std::out_of_range);
+  EXPECT_THROW(f.geodetic(0.1, 0.2, std::nan("")), std::out_of_range);
+  EXPECT_NO_THROW(f.geocentric(0.0, 0.0, 6370e3));  // equator: surface 6378.137 km, flagged below
+  EXPECT_TRUE(below_ellipsoid(0.0, 6370e3));
+  EXPECT_FALSE(below_ellipsoid(kHalfPi, 6357e3));  // pole: surface 6356.752 km
+  EXPECT_NO_THROW(f.geocentric(0.0, 0.0, 3485e3));
+  EXPECT_THROW(f.geocentric(0.0, 0.0, 3484e3), std::out_of_range);
+  EXPECT_THROW(f.geocentric(0.0, std::numeric_limits<double>::infinity(), 7000e3), std::out_of_range);
+  EXPECT_THROW(f.geocentric(0.0, 0.0, std::nan("")), std::out_of_range);
+  EXPECT_NO_THROW(f.field_ecef_nT(Eigen::Vector3d(6.0e6, 0.0, 0.0)));
+  EXPECT_THROW(f.field_ecef_nT(Eigen::Vector3d(3.0e6, 0.0, 0.0)), std::out_of_range);
+  EXPECT_THROW(f.field_ecef_nT(Eigen::Vector3d(std::nan(""), 0.0, 7e6)), std::out_of_range);
   EXPECT_THROW(f.synthesize(0.0, 1.0, 1.0), std::out_of_range);
   try {
     model().at(1850.0);

@@ -205,6 +205,30 @@ TEST(EnvCli, IgrfGeodeticAndGeocentric) {
   EXPECT_TRUE(d.contains("field_eci_nT"));
 }
 
+TEST(EnvCli, IgrfOnTheReferenceSphereBelowTheEllipsoid) {
+  // 6371.2 km is the IGRF's own reference radius, 6.9 km below the ellipsoid at the equator: the
+  // command answers and flags it. The geodetic path at the same point (height −6.937 km, and at
+  // the equator the two NED frames coincide) must agree: same synthesis, 1e-6 nT for round-off.
+  const json g = run_json({"env", "igrf", "--geocentric", "--radius-km", "6371.2", "--lat", "0", "--lon", "0", "--year", "2000"});
+  EXPECT_TRUE(g["below_ellipsoid"].get<bool>());
+  EXPECT_NEAR(g["height_above_ellipsoid_km"].get<double>(), 6371.2 - 6378.137, 1e-9);
+  const std::string h = std::to_string(6371.2 - 6378.137);
+  const json d = run_json({"env", "igrf", "--height-km", h, "--lat", "0", "--lon", "0", "--year", "2000"});
+  EXPECT_TRUE(d["below_ellipsoid"].get<bool>());
+  for (const char* key : {"north_nT", "east_nT", "down_nT"}) {
+    EXPECT_NEAR(g[key].get<double>(), d[key].get<double>(), 1e-6) << key;
+  }
+  // BGS pyIGRF reference value below the surface (1915, colatitude 155°, lon −120°, r 6350 km):
+  // X 14692.62, Y 12387.97, Z −59640.81 nT printed to 0.01 nT (see environment/test/igrf_test.cpp).
+  const json b = run_json({"env", "igrf", "--geocentric", "--radius-km", "6350", "--lat", "-65", "--lon", "-120", "--year", "1915"});
+  EXPECT_TRUE(b["below_ellipsoid"].get<bool>());
+  EXPECT_NEAR(b["north_nT"].get<double>(), 14692.62, 0.01);
+  EXPECT_NEAR(b["east_nT"].get<double>(), 12387.97, 0.01);
+  EXPECT_NEAR(b["down_nT"].get<double>(), -59640.81, 0.01);
+  const json above = run_json({"env", "igrf", "--geocentric", "--radius-km", "6900", "--lat", "0", "--lon", "45", "--year", "2025"});
+  EXPECT_FALSE(above["below_ellipsoid"].get<bool>());
+}
+
 TEST(EnvCli, EclipseBehindTheEarth) {
   // 2022-03-20 near the equinox: the Sun is close to +x, so −x at 7000 km is in the umbra.
   const json j = run_json({"env", "eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=-7000,0,0"});
@@ -284,9 +308,9 @@ TEST(EnvCli, RejectsBadInputWithExitTwoNamingTheArgument) {
   expect_rejected({"env", "sun-altaz", "--utc", "2020-01-01T00:00:00", "--lat", "-91", "--lon", "0"}, "--lat");
   expect_rejected({"env", "igrf", "--year", "1850", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year", "1850");
   expect_rejected({"env", "igrf", "--year", "2031", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year");
-  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "-100"}, "--height-km", "-100");
-  expect_rejected({"env", "igrf", "--year", "2020", "--geocentric", "--lat", "0", "--lon", "0", "--radius-km", "6000"},
-                  "--radius-km", "below");
+  expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "-3000"}, "--height-km", "core");
+  expect_rejected({"env", "igrf", "--year", "2020", "--geocentric", "--lat", "0", "--lon", "0", "--radius-km", "3000"},
+                  "--radius-km", "core");
   expect_rejected({"env", "igrf", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--utc/--year");
   expect_rejected({"env", "igrf", "--year", "2020", "--lat", "0", "--lon", "0", "--height-km", "inf"}, "--height-km", "not a number");
   expect_rejected({"env", "igrf", "--year", "", "--lat", "0", "--lon", "0", "--height-km", "0"}, "--year", "not a number");
