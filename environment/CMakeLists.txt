@@ -21,6 +21,7 @@ formsim_model_library(environment LAYER environment
     moon.cpp
     igrf.cpp
     orbit.cpp
+    relative_orbit.cpp
     eclipse.cpp
     ${FORMSIM_IGRF14_EMBEDDED}
   DEPS Eigen3::Eigen PkgConfig::ERFA)

@@ -9,6 +9,7 @@ formsim_unit_test(environment_test
     moon_test.cpp
     igrf_test.cpp
     orbit_test.cpp
+    relative_orbit_test.cpp
     eclipse_test.cpp
   DEPS formsim::environment PkgConfig::ERFA
   LABELS environment)
