@@ -83,6 +83,8 @@ const char* to_string(DecisionKind kind) {
     case DecisionKind::kRelativeSourceChanged: return "relative source changed";
     case DecisionKind::kReportMissing: return "report missing";
     case DecisionKind::kReportRestored: return "report restored";
+    case DecisionKind::kGeometryDegraded: return "geometry degraded";
+    case DecisionKind::kGeometryRestored: return "geometry restored";
   }
   return "?";
 }
@@ -150,6 +152,12 @@ GroupCoordinator::GroupCoordinator(const CoordinatorConfig& config, const std::v
   if (config_.monitoring.estimator_fault_ticks < 1) {
     throw std::invalid_argument("monitoring.estimator_fault_ticks must be ≥ 1");
   }
+  if (!(config_.monitoring.geometry_warning_angle_rad >= 0.0 && config_.monitoring.geometry_warning_angle_rad < 1.0)) {
+    throw std::invalid_argument("monitoring.geometry_warning_angle_rad must be in [0, 1) rad (below 57°)");
+  }
+  if (!(config_.monitoring.geometry_hysteresis >= 1.0 && config_.monitoring.geometry_hysteresis <= 2.0)) {
+    throw std::invalid_argument("monitoring.geometry_hysteresis must be in [1, 2]");
+  }
   if (vehicles.empty()) throw std::invalid_argument("vehicles must not be empty");
   for (std::size_t i = 1; i < vehicles.size(); ++i) {
     if (!(vehicles[i - 1] < vehicles[i])) throw std::invalid_argument("vehicles must be ascending and unique");
@@ -170,6 +178,45 @@ GroupCoordinator::GroupCoordinator(const CoordinatorConfig& config, const std::v
     m.id = id;
     state_.monitors.push_back(m);
   }
+}
+
+void GroupCoordinator::watch_geometry(std::int64_t tick, TickOutput& out) {
+  GeometryWatch& g = out.geometry;
+  g.evaluated = out.relative.vehicles.size() >= 3;
+  g.degraded = state_.geometry_degraded;
+  if (!g.evaluated) return;
+  g.min_sine = 1.0;
+  const PairAttitude* worst = nullptr;  // the pair that limits the conditioning
+  for (const PairAttitude& p : out.relative.pairs) {
+    ++g.pairs;
+    if (p.valid) ++g.valid_pairs;
+    const double q = p.valid ? p.quality : 0.0;
+    if (worst == nullptr || q < g.min_sine) {
+      worst = &p;
+      g.min_sine = q;
+    }
+  }
+  g.min_angle_rad = std::asin(std::clamp(g.min_sine, 0.0, 1.0));
+  const double warn = config_.monitoring.geometry_warning_angle_rad;
+  const bool bad = g.valid_pairs < g.pairs || g.min_angle_rad < warn;
+  const bool good = g.valid_pairs == g.pairs && g.min_angle_rad >= warn * config_.monitoring.geometry_hysteresis;
+  const auto deg = [](double a) { return std::to_string(a * 57.29577951308232); };
+  const std::string what = worst ? " (pair " + std::to_string(worst->first) + "-" + std::to_string(worst->second) + ": " +
+                                       (worst->valid ? "valid" : to_string(worst->status)) + ")"
+                                 : "";
+  if (!state_.geometry_degraded && bad) {
+    state_.geometry_degraded = true;
+    out.decisions.push_back(Decision{tick, DecisionKind::kGeometryDegraded, 0,
+                                     "LOS geometry degraded" + at_tick(tick) + ": smallest interior angle " + deg(g.min_angle_rad) +
+                                         " deg (warning below " + deg(warn) + "), " + std::to_string(g.valid_pairs) + " of " +
+                                         std::to_string(g.pairs) + " pairs valid" + what});
+  } else if (state_.geometry_degraded && good) {
+    state_.geometry_degraded = false;
+    out.decisions.push_back(Decision{tick, DecisionKind::kGeometryRestored, 0,
+                                     "LOS geometry restored" + at_tick(tick) + ": smallest interior angle " +
+                                         deg(g.min_angle_rad) + " deg, every pair valid"});
+  }
+  g.degraded = state_.geometry_degraded;
 }
 
 TickOutput GroupCoordinator::step(const TickInput& input) {
@@ -300,6 +347,7 @@ TickOutput GroupCoordinator::step(const TickInput& input) {
     }
     out.relative = determine_relative_attitudes(reporting, los, chief, config_.relative);
   }
+  watch_geometry(tick, out);
 
   // ---- attitude knowledge ----
   std::size_t chief_k = n;

@@ -64,6 +64,13 @@ struct MonitoringConfig {
   double wheel_reset_done_rad_s = 10.0;  // reset complete when every |ω_w| is below this
   std::int64_t estimator_fault_ticks = 10;
   EstimatorKind fallback_estimator = EstimatorKind::kQMethod;
+  // Geometry watch: warn (kGeometryDegraded) when the smallest interior angle of the beacon
+  // triangles in use falls below this, or a pair loses its LOS relative attitude; kGeometryRestored
+  // when every pair is valid and the angle is back above it by the hysteresis factor. Santos §VI:
+  // the rotation about each LOS comes from the triangle's normal, its error grows as σ / sin(angle),
+  // so 10° is ≈ 5× the error of an equilateral triangle (sin 60° / sin 10°).
+  double geometry_warning_angle_rad = 0.17453292519943295;  // 10°
+  double geometry_hysteresis = 1.2;
 };
 
 struct CoordinatorConfig {
@@ -168,6 +175,8 @@ enum class DecisionKind {
   kRelativeSourceChanged,
   kReportMissing,
   kReportRestored,
+  kGeometryDegraded,  // LOS relative attitude ill-conditioned or unavailable (geometry watch)
+  kGeometryRestored,
 };
 const char* to_string(DecisionKind kind);
 
@@ -176,6 +185,16 @@ struct Decision {
   DecisionKind kind = DecisionKind::kVehicleLost;
   VehicleId vehicle = 0;  // the vehicle concerned (0: the formation)
   std::string reason;
+};
+
+// Conditioning of the LOS geometry of one tick (three or more reporting vehicles).
+struct GeometryWatch {
+  bool evaluated = false;        // fewer than three vehicles reported: nothing to watch
+  double min_sine = 0.0;         // smallest over the pairs of the quality of the triple used (0: a pair invalid)
+  double min_angle_rad = 0.0;    // asin(min_sine): the smallest interior angle that limits accuracy
+  int pairs = 0;
+  int valid_pairs = 0;
+  bool degraded = false;         // the watch's state after this tick
 };
 
 struct TickOutput {
@@ -188,6 +207,7 @@ struct TickOutput {
   RelativeAttitudeResult relative;        // over the active vehicles that reported this tick
   std::vector<Decision> decisions;        // in the order taken
   int ignored_reports = 0;                // reports from vehicles not (or no longer) active
+  GeometryWatch geometry;
 };
 
 // ---- state ----
@@ -216,6 +236,7 @@ struct CoordinatorState {
   bool average_valid = false;
   Quaternion q_average;
   std::vector<VehicleMonitor> monitors;  // one per active vehicle, ascending
+  bool geometry_degraded = false;
 };
 
 class GroupCoordinator {
@@ -231,6 +252,7 @@ class GroupCoordinator {
   const CoordinatorState& state() const { return state_; }
 
  private:
+  void watch_geometry(std::int64_t tick, TickOutput& out);  // fills out.geometry, may decide
   CoordinatorConfig config_;
   CoordinatorState state_;
 };

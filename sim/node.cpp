@@ -376,6 +376,20 @@ void VehicleNode::Impl::estimate(std::int64_t k, const VehicleTickInput& in, con
     last_h_body = spec.plant.dynamics.wheel.inertia_kg_m2 * (spec.plant.dynamics.wheel_axes_body * readings.wheels.speed_rad_s);
 }
 
+namespace {
+// r_eci at tick k and the distance to each listed vehicle's beacon of tick k (NaN when absent).
+void append_orbit_telemetry(std::vector<double>& row, const VehicleSpec& spec, const Vec3& r_eci_m,
+                            const std::vector<BeaconEmission>& beacons) {
+  for (int i = 0; i < 3; ++i) row.push_back(r_eci_m[i]);
+  for (VehicleId o : spec.separation_to) {
+    double d = kNaN;
+    for (const BeaconEmission& b : beacons)
+      if (b.vehicle_id == o) d = (vec(b.r_eci_m) - r_eci_m).norm();
+    row.push_back(d);
+  }
+}
+}  // namespace
+
 std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec) {
   std::vector<std::string> c = {"t_s", "tick"};
   for (int i = 1; i <= 4; ++i) c.push_back("q_true_" + std::to_string(i));
@@ -393,6 +407,10 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
                         "estimator", "estimator_health", "controller_mode", "target_kind", "reference_error_deg",
                         "gain_updates", "sun_valid", "earth_valid", "star_tracker_valid", "los_count"})
     c.emplace_back(s);
+  if (spec.orbit_telemetry) {
+    for (const char* a : {"x", "y", "z"}) c.push_back(std::string("r_eci_") + a + "_m");
+    for (VehicleId o : spec.separation_to) c.push_back("separation_" + std::to_string(o) + "_m");
+  }
   return c;
 }
 
@@ -606,6 +624,7 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   row.push_back(earth_valid ? 1.0 : 0.0);
   row.push_back(st_valid ? 1.0 : 0.0);
   row.push_back(static_cast<double>(rep.los.size()));
+  if (m.spec.orbit_telemetry) append_orbit_telemetry(row, m.spec, x.r_eci_m, in.beacons);
   if (m.csv) m.csv->row(row);
 
   out.beacon = BeaconEmission{k + 1, me, arr(m.plant.truth().r_eci_m)};
@@ -626,13 +645,15 @@ struct CoordinatorNode::Impl {
   std::unique_ptr<CsvWriter> csv;
   std::vector<double> row;
   std::int64_t next = 0;
+  bool geometry_columns = false;
   Impl(const Scenario& sc)
       : ts(sc.step_s),
         ids(sc.vehicle_ids()),
         pairs(formation_pairs(ids)),
         gc(sc.coordinator->config, ids),
         strategy(coordinator::to_string(sc.coordinator->config.strategy)),
-        columns(CoordinatorNode::telemetry_columns(sc)) {}
+        columns(CoordinatorNode::telemetry_columns(sc)),
+        geometry_columns(sc.orbit_telemetry) {}
 };
 
 std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) {
@@ -649,6 +670,9 @@ std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) 
     c.push_back(p + "rel_source");
     for (int i = 1; i <= 4; ++i) c.push_back(p + "rel_q" + std::to_string(i));
     for (const char* s : {"att_source", "wheel_reset", "estimator_change", "stale"}) c.push_back(p + s);
+  }
+  if (sc.orbit_telemetry) {  // the geometry watch (opt-in with the orbit columns)
+    for (const char* s : {"geometry_min_angle_deg", "geometry_valid_pairs", "geometry_degraded"}) c.emplace_back(s);
   }
   return c;
 }
@@ -759,6 +783,11 @@ CoordinatorTickOutput CoordinatorNode::tick(std::int64_t k, const CoordinatorTic
       row.push_back(c->wheel_reset ? 1.0 : 0.0);
       row.push_back(c->estimator_change ? 1.0 : 0.0);
       row.push_back(c->stale ? 1.0 : 0.0);
+    }
+    if (m.geometry_columns) {
+      row.push_back(o.geometry.evaluated ? o.geometry.min_angle_rad * kRadToDeg : kNaN);
+      row.push_back(o.geometry.valid_pairs);
+      row.push_back(o.geometry.degraded ? 1.0 : 0.0);
     }
     m.csv->row(row);
   }

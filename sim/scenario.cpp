@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "environment/constants.hpp"
+#include "environment/orbit.hpp"
+#include "environment/relative_orbit.hpp"
 #include "environment/sun.hpp"
 #include "sim/toml_reader.hpp"
 #include "vehicle/random.hpp"
@@ -403,6 +405,34 @@ void read_targets(const TableReader& v, const Scenario& sc, VehicleSpec& spec) {
   }
 }
 
+// The vehicle's orbit: r_eci_m / v_eci_m_s (default §VIII) displaced by formation_offset_m (ECI,
+// same velocity: the seed scenarios), or that orbit taken as the chief's and the vehicle placed by
+// its LVLH relative state [vehicle.relative_orbit] (environment/relative_orbit.hpp).
+void read_orbit(const TableReader& v, VehicleSpec& spec) {
+  vehicle::DynamicsState& x = spec.plant.initial_state;
+  const environment::OrbitState seed = environment::seed001_initial_state();
+  const environment::OrbitState reference{read_vec3(v, "r_eci_m", seed.r_eci_m), read_vec3(v, "v_eci_m_s", seed.v_eci_m_s)};
+  x.r_eci_m = reference.r_eci_m + read_vec3(v, "formation_offset_m", Vec3::Zero());
+  x.v_eci_m_s = reference.v_eci_m_s;
+  const auto t = v.table("relative_orbit");
+  if (!t) return;
+  if (v.has("formation_offset_m")) v.fail("formation_offset_m", "give either formation_offset_m or [vehicle.relative_orbit], not both");
+  environment::RelativeState rel;
+  rel.rho_lvlh_m = read_vec3(*t, "position_lvlh_m", Vec3::Zero());
+  rel.rho_dot_lvlh_m_s = read_vec3(*t, "velocity_lvlh_m_s", Vec3::Zero());
+  const bool no_drift = t->boolean("no_drift", true);
+  t->reject_unknown_keys();
+  try {
+    environment::OrbitState d = environment::deputy_from_relative(reference, rel);
+    if (no_drift) d = environment::without_drift(reference, d);
+    x.r_eci_m = d.r_eci_m;
+    x.v_eci_m_s = d.v_eci_m_s;
+  } catch (const std::invalid_argument& e) {
+    t->fail("", e.what());
+  }
+  spec.relative_orbit = true;
+}
+
 VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   VehicleSpec spec;
   const std::int64_t id = v.integer("id");
@@ -442,9 +472,7 @@ VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   } else {
     x.wheel_speed_rad_s = vehicle::WheelVector::Zero(n);
   }
-  const environment::OrbitState orbit = environment::seed001_initial_state();
-  x.r_eci_m = read_vec3(v, "r_eci_m", orbit.r_eci_m) + read_vec3(v, "formation_offset_m", Vec3::Zero());
-  x.v_eci_m_s = read_vec3(v, "v_eci_m_s", orbit.v_eci_m_s);
+  read_orbit(v, spec);
   if (!(x.r_eci_m.norm() > environment::kEarthEquatorialRadiusM))
     v.fail("r_eci_m", "the vehicle must be above the Earth's surface");
 
@@ -506,6 +534,8 @@ CoordinatorSpec read_coordinator(const TableReader& c, const Scenario& sc) {
   const std::int64_t fault = c.integer("estimator_fault_ticks", g.monitoring.estimator_fault_ticks);
   if (fault < 1) c.fail("estimator_fault_ticks", "must be >= 1");
   g.monitoring.estimator_fault_ticks = fault;
+  g.monitoring.geometry_warning_angle_rad =
+      non_negative(c, "geometry_warning_angle_deg", g.monitoring.geometry_warning_angle_rad / kDeg) * kDeg;
   const std::string fb = c.choice("fallback_estimator", {"qmethod", "triad", "mekf"}, "qmethod");
   g.monitoring.fallback_estimator = fb == "triad"  ? coordinator::EstimatorKind::kTriad
                                     : fb == "mekf" ? coordinator::EstimatorKind::kMekf
@@ -581,6 +611,18 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
     sc.vehicles.push_back(std::move(spec));
   }
   std::sort(sc.vehicles.begin(), sc.vehicles.end(), [](const VehicleSpec& a, const VehicleSpec& b) { return a.id < b.id; });
+  // Orbit telemetry (ECI position, separations to every other vehicle): opt-in, so that the
+  // telemetry (and hash) of scenarios without relative orbits stays what it was.
+  bool orbit_telemetry = root.boolean("orbit_telemetry", false);
+  for (const VehicleSpec& v : sc.vehicles) orbit_telemetry = orbit_telemetry || v.relative_orbit;
+  sc.orbit_telemetry = orbit_telemetry;
+  if (orbit_telemetry) {
+    for (VehicleSpec& v : sc.vehicles) {
+      v.orbit_telemetry = true;
+      for (const VehicleSpec& other : sc.vehicles)
+        if (other.id != v.id) v.separation_to.push_back(other.id);
+    }
+  }
 
   if (auto c = root.table("coordinator")) {
     if (sc.vehicles.size() > kMaxFormationSize)

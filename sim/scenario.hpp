@@ -97,6 +97,11 @@ struct VehicleSpec {
   EstimatorSpec estimator;
   ControllerSpec controller;
   std::vector<TargetSpec> targets;  // ascending start_s; empty: hold the initial attitude
+  bool relative_orbit = false;      // placed by [vehicle.relative_orbit] (LVLH of its reference orbit)
+  // Telemetry of the orbit (opt-in: `orbit_telemetry = true` or any relative_orbit): r_eci_{x,y,z}_m
+  // and separation_<id>_m to every other vehicle (from the beacons of that tick).
+  bool orbit_telemetry = false;
+  std::vector<VehicleId> separation_to;  // ascending
 };
 
 struct CoordinatorSpec {
@@ -124,6 +129,7 @@ struct Scenario {
   environment::CalendarDateTime sun_equinox_utc;  // kCircular: ν = 0 here (default: the epoch)
   EclipseModel eclipse_model = EclipseModel::kCylindrical;
   double eclipse_min_sun_fraction = 0.5;
+  bool orbit_telemetry = false;  // opt-in orbit and geometry columns (VehicleSpec::orbit_telemetry)
   std::vector<VehicleSpec> vehicles;  // ascending unique id
   std::optional<CoordinatorSpec> coordinator;
 

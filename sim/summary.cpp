@@ -56,6 +56,37 @@ Quaternion row_quaternion(const CsvTable& table, std::size_t row, const std::str
 
 double last(const std::vector<double>& v) { return v.empty() ? kNaN : v.back(); }
 
+// Per other vehicle: separation at the first and last row, its range, and the largest deviation
+// from the first value in percent (the "formation holds" figure); ticks without the beacon (NaN)
+// are counted, not averaged over.
+nlohmann::json separation_summary(const CsvTable& t, const VehicleSpec& spec) {
+  nlohmann::json out = nlohmann::json::object();
+  for (VehicleId o : spec.separation_to) {
+    const std::vector<double> d = t.column("separation_" + std::to_string(o) + "_m");
+    double lo = kNaN, hi = kNaN, dev = 0.0;
+    std::size_t missing = 0;
+    const double d0 = d.empty() ? kNaN : d.front();
+    for (double x : d) {
+      if (!std::isfinite(x)) {
+        ++missing;
+        continue;
+      }
+      lo = std::isfinite(lo) ? std::min(lo, x) : x;
+      hi = std::isfinite(hi) ? std::max(hi, x) : x;
+      dev = std::max(dev, std::abs(x - d0) / d0 * 100.0);
+    }
+    nlohmann::json j;
+    j["initial_m"] = number_or_null(d0);
+    j["final_m"] = number_or_null(last(d));
+    j["min_m"] = number_or_null(lo);
+    j["max_m"] = number_or_null(hi);
+    j["max_deviation_percent"] = number_or_null(std::isfinite(d0) ? dev : kNaN);
+    j["ticks_without_beacon"] = missing;
+    out[std::to_string(o)] = j;
+  }
+  return out;
+}
+
 nlohmann::json vehicle_summary(const CsvTable& t, const Scenario& sc, const VehicleSpec& spec) {
   const std::vector<double> time = t.column("t_s");
   const std::size_t w = window_begin(time, sc.steady_state_start_s);
@@ -97,6 +128,7 @@ nlohmann::json vehicle_summary(const CsvTable& t, const Scenario& sc, const Vehi
     j["wheel_speed_max_initial_rpm"] = first;
     j["wheel_speed_max_final_rpm"] = final_max;
   }
+  if (spec.orbit_telemetry) j["separations"] = separation_summary(t, spec);
   return j;
 }
 

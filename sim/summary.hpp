@@ -15,6 +15,8 @@
 //   bias_est_error_final_rad_s     ‖drift_est − drift_true‖ at the last row (gyro-drift sign: the
 //                                  gyro reads ω + d; the MEKF's μ = −d)
 //   wheel_speed_max_initial_rpm / wheel_speed_max_final_rpm   largest |wheel speed|, first/last row
+//   separations {id}: initial_m, final_m, min_m, max_m, max_deviation_percent (from the initial
+//                                  separation), ticks_without_beacon — with orbit telemetry only
 // Formations (telemetry/formation.csv, derived by write_formation_telemetry from the vehicle files
 // (true attitudes) and coordinator.csv (determined relative attitudes and commands)):
 //   relative_attitude_rms_deg {pair}  RMS of the relative-attitude determination error over the window
