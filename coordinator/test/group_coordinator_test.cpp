@@ -409,14 +409,19 @@ TEST(GroupCoordinator, ChiefLossDuringChiefFirstRestartsTheDwell) {
 TEST(GroupCoordinator, RelativeSourceFallsBackToEstimatesWhenLosIsLost) {
   // GIVEN leader following with all vehicles inertial, WHEN vehicle 3 flags its LOS lost for ticks
   // 5–7, THEN the only triple is unusable, both deputies get q̄_{d,c} from the estimates (one
-  // decision each at 5) and LOS again at 8 (one decision each), and the group still converges.
+  // decision each at 5) and LOS again at 8 (one decision each), the geometry watch says degraded
+  // at 5 and restored at 8, and the group still converges.
   const CoordinatorConfig config = config_for(Strategy::kLeaderFollowing);
   GroupSim sim(test::seed_formation(), config, {true, true, true});
   std::vector<Decision> decisions;
+  std::vector<Decision> geometry;
   for (int k = 0; k < 400; ++k) {
     sim.los_lost_[2] = k >= 5 && k <= 7;
     const TickOutput out = sim.step();
-    decisions.insert(decisions.end(), out.decisions.begin(), out.decisions.end());
+    for (const Decision& d : out.decisions) {
+      const bool watch = d.kind == DecisionKind::kGeometryDegraded || d.kind == DecisionKind::kGeometryRestored;
+      (watch ? geometry : decisions).push_back(d);
+    }
     for (VehicleId d : {2u, 3u}) {
       EXPECT_EQ(command(out, d).relative_source, sim.los_lost_[2] ? RelativeSource::kEstimates : RelativeSource::kLos);
     }
@@ -426,6 +431,11 @@ TEST(GroupCoordinator, RelativeSourceFallsBackToEstimatesWhenLosIsLost) {
   EXPECT_EQ(decisions[1].vehicle, 3u);
   EXPECT_EQ(decisions[2].reason, "vehicle 2: relative attitude to chief 1 now LOS (was estimates) at tick 8");
   EXPECT_EQ(decisions[3].tick, 8);
+  ASSERT_EQ(geometry.size(), 2u);
+  EXPECT_EQ(geometry[0].kind, DecisionKind::kGeometryDegraded);
+  EXPECT_EQ(geometry[0].tick, 5);
+  EXPECT_EQ(geometry[1].kind, DecisionKind::kGeometryRestored);
+  EXPECT_EQ(geometry[1].tick, 8);
   for (const Quaternion& q : sim.alive_attitudes()) EXPECT_LT(angle_between(q, config.q_target_eci), kConverged);
 }
 
