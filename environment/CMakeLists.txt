@@ -22,6 +22,7 @@ formsim_model_library(environment LAYER environment
     igrf.cpp
     orbit.cpp
     relative_orbit.cpp
+    atmosphere.cpp
     eclipse.cpp
     ${FORMSIM_IGRF14_EMBEDDED}
   DEPS Eigen3::Eigen PkgConfig::ERFA)

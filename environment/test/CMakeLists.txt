@@ -10,6 +10,7 @@ formsim_unit_test(environment_test
     igrf_test.cpp
     orbit_test.cpp
     relative_orbit_test.cpp
+    atmosphere_test.cpp
     eclipse_test.cpp
   DEPS formsim::environment PkgConfig::ERFA
   LABELS environment)
