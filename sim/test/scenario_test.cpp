@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "environment/constants.hpp"
 #include "sim/toml_reader.hpp"
 
 namespace formsim::sim {
@@ -45,6 +47,36 @@ TEST(Scenario, MinimalFileGetsThePapersDefaults) {
   EXPECT_EQ(v.estimator.mekf.dt_s, 0.1);
   EXPECT_EQ(v.controller.kind, ControllerKind::kNone);
   EXPECT_FALSE(s.coordinator.has_value());
+}
+
+TEST(Scenario, RelativeOrbitPlacesTheVehicleInTheLvlhOfItsReferenceOrbit) {
+  // The reference orbit is §VIII (radial +y, along-track +x, normal −z at apoapsis): 10 m radial,
+  // 20 m along-track. Without no_drift the LVLH velocity adds ω × ρ to the reference velocity
+  // (transport theorem, environment/relative_orbit.hpp); with no_drift (default) the
+  // along-track velocity changes so that the orbital energies are equal.
+  const Scenario s = parse_scenario(
+      "[[vehicle]]\nid = 1\n[[vehicle]]\nid = 2\n[vehicle.relative_orbit]\nposition_lvlh_m = [10, 20, 0]\nno_drift = false\n"
+      "[[vehicle]]\nid = 3\n[vehicle.relative_orbit]\nposition_lvlh_m = [10, 20, 0]\n",
+      "rel.toml");
+  const vehicle::DynamicsState& a = s.vehicle(1).plant.initial_state;
+  const vehicle::DynamicsState& b = s.vehicle(2).plant.initial_state;
+  const vehicle::DynamicsState& c = s.vehicle(3).plant.initial_state;
+  EXPECT_NEAR((b.r_eci_m - a.r_eci_m - vehicle::Vec3(20, 10, 0)).norm(), 0.0, 1e-8);
+  const double w = 9.4e6 * 6400.0 / (9.4e6 * 9.4e6);  // ‖h‖/r² about −z (ECI): ω × ρ
+  EXPECT_NEAR((b.v_eci_m_s - a.v_eci_m_s - vehicle::Vec3(w * 10.0, -w * 20.0, 0)).norm(), 0.0, 1e-12);
+  const auto energy = [](const vehicle::DynamicsState& x) {
+    return 0.5 * x.v_eci_m_s.squaredNorm() - environment::kEarthGmM3_S2 / x.r_eci_m.norm();
+  };
+  EXPECT_NEAR(energy(c), energy(a), 1e-7);
+  EXPECT_GT(std::fabs(energy(b) - energy(a)), 1.0);
+  // Opt-in orbit telemetry: every vehicle, separations to the others.
+  EXPECT_TRUE(s.orbit_telemetry);
+  EXPECT_EQ(s.vehicle(1).separation_to, (std::vector<VehicleId>{2, 3}));
+  EXPECT_FALSE(parse_scenario("[[vehicle]]\nid = 1\n", "m.toml").vehicles[0].orbit_telemetry);
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\nformation_offset_m = [1, 0, 0]\n[vehicle.relative_orbit]\nposition_lvlh_m = [1, 0, 0]\n"),
+            "s.toml:3: vehicle[0].formation_offset_m: give either formation_offset_m or [vehicle.relative_orbit], not both");
+  EXPECT_NE(error_of("[[vehicle]]\nid = 1\n[vehicle.relative_orbit]\nposition_m = [1, 0, 0]\n").find("unknown key"),
+            std::string::npos);
 }
 
 TEST(Scenario, UnitsInKeyNamesAreConverted) {

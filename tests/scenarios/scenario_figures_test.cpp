@@ -306,6 +306,34 @@ TEST(Figures, ConverseStrategyAlignsTheGroup) {
   expect_within_factor_two(f["relative_attitude_rms_deg"]["3-2"].get<double>(), 0.0014, "σ32");
 }
 
+TEST(Figures, FormationOneOrbitHoldsTheTriangleForAWholeOrbit) {
+  // Issue 12 acceptance: three vehicles on bounded relative orbits (formation-one-orbit.toml) for
+  // 9 100 s, more than one period (8 625 s) of the §VIII orbit. Separations within ±10 % of their
+  // initial values (the two-body relative orbit closes; e = 0.034 distorts it by ≈ 5 %), every
+  // vehicle sees both beacons at every tick, the geometry watch never warns, the relative-attitude
+  // RMS within 2× of §VIII's 0.0015°, final largest pairwise angle < 0.05°.
+  const json& s = run("formation-one-orbit");
+  for (const char* v : {"1", "2", "3"}) {
+    const json& seps = s["vehicles"][v]["separations"];
+    ASSERT_EQ(seps.size(), 2u) << v;
+    for (const auto& [other, d] : seps.items()) {
+      EXPECT_LT(d["max_deviation_percent"].get<double>(), 10.0) << v << "-" << other;
+      EXPECT_EQ(d["ticks_without_beacon"].get<int>(), 0) << v << "-" << other;
+    }
+  }
+  const json& f = s["formation"];
+  EXPECT_LT(f["max_pairwise_angle_final_deg"].get<double>(), 0.05);
+  expect_within_factor_two(f["relative_attitude_rms_deg"]["2-1"].get<double>(), 0.0015, "σ21");
+  expect_within_factor_two(f["relative_attitude_rms_deg"]["1-3"].get<double>(), 0.0015, "σ13");
+  expect_within_factor_two(f["relative_attitude_rms_deg"]["3-2"].get<double>(), 0.0014, "σ32");
+  const CsvTable c = read_csv((fs::path(out_dir("formation-one-orbit", 1)) / "telemetry" / "coordinator.csv").string());
+  for (double d : c.column("geometry_degraded")) ASSERT_EQ(d, 0.0);
+  for (double n : c.column("geometry_valid_pairs")) ASSERT_EQ(n, 3.0);
+  double smallest = 90.0;
+  for (double a : c.column("geometry_min_angle_deg")) smallest = std::min(smallest, a);
+  EXPECT_GT(smallest, 50.0);  // an equilateral triangle distorted by the eccentricity (57.5° seen)
+}
+
 TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst) {
   // §VIII (Figs. 16-18): the converse strategy aligns the group first; the strategies that make the
   // deputies wait for or follow the chief are the slowest. Paired per seed: formation-converse.toml
