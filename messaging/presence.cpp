@@ -14,13 +14,13 @@ std::uint64_t random_nonce() {
 }
 }  // namespace
 
-Presence::Presence(Participant& participant, const Id& participant_id, ParticipantRole role)
+Presence::Presence(Participant& participant, const Id& participant_id, ParticipantRole role, std::uint64_t nonce)
     : writer_(participant.make_writer<ParticipantStatus>()), reader_(participant.make_reader<ParticipantStatus>()) {
   self_.header.source_id = participant_id;
   self_.participant_id = participant_id;
   self_.role = role;
   self_.process_id = static_cast<std::uint32_t>(::getpid());
-  self_.header.instance_nonce = random_nonce();
+  self_.header.instance_nonce = nonce != 0 ? nonce : random_nonce();
   self_.vendor = to_string(participant.vendor());
   nonces_[participant_id].push_back(self_.header.instance_nonce);
 }

@@ -26,8 +26,10 @@ namespace formsim::messaging {
 
 class Presence {
  public:
-  // Creates the status writer and reader on `participant`. The nonce is drawn from std::random_device.
-  Presence(Participant& participant, const Id& participant_id, ParticipantRole role);
+  // Creates the status writer and reader on `participant`. The nonce is drawn from std::random_device,
+  // unless `nonce` is given (non-zero): a process restarted from its journal resumes its admitted
+  // instance (docs/LOCKSTEP.md "Faults").
+  Presence(Participant& participant, const Id& participant_id, ParticipantRole role, std::uint64_t nonce = 0);
 
   // What the process runs (ParticipantStatus::scenario_digest of every later announcement).
   void set_scenario_digest(std::uint64_t digest) noexcept { self_.scenario_digest = digest; }

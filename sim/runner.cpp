@@ -28,7 +28,7 @@ void remove_run_outputs(const std::string& out_dir) {
   const fs::path out(out_dir);
   std::vector<fs::path> stale;
   std::error_code ec;
-  for (const auto& [sub, extension] : {std::pair<const char*, const char*>{"telemetry", ".csv"}, {"stats", ".json"}}) {
+  for (const auto& [sub, extension] : {std::pair<const char*, const char*>{"telemetry", ".csv"}, {"stats", ".json"}, {"journal", ".bin"}}) {
     if (!fs::is_directory(out / sub, ec)) continue;
     for (const auto& e : fs::directory_iterator(out / sub, ec))
       if (e.is_regular_file(ec) && e.path().extension() == extension) stale.push_back(e.path());

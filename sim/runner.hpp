@@ -40,7 +40,7 @@ struct RunResult {
 // remove_run_outputs). Throws std::runtime_error on I/O errors.
 RunResult run_inprocess(const Scenario& scenario, const std::string& out_dir, const RunOptions& options = {});
 
-// Removes the files a run writes into OUT — telemetry/*.csv, stats/*.json, summary.json — so that
+// Removes the files a run writes into OUT — telemetry/*.csv, stats/*.json, journal/*.bin, summary.json — so that
 // those of an earlier run (e.g. of a vehicle this scenario does not have) cannot be mistaken for
 // this run's. Nothing else in OUT is touched. Throws std::runtime_error when a file cannot be removed.
 void remove_run_outputs(const std::string& out_dir);

@@ -36,11 +36,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli/cli.hpp"
 #include "apps/coordinator/convert.hpp"
+#include "apps/coordinator/standby.hpp"
 #include "apps/process/process_cli.hpp"
 #include "messaging/lockstep.hpp"
 #include "messaging/participant.hpp"
 #include "messaging/presence.hpp"
+#include "sim/journal.hpp"
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
@@ -63,9 +66,12 @@ struct Config : formsim::process::ProcessOptions {
   double startup_timeout_s = 30.0;
   double loss_timeout_s = 2.0;  // a false loss changes the telemetry: 20 heartbeats (docs/LOCKSTEP.md)
   double tick_timeout_s = 30.0;
+  double restart_grace_s = 0.0;  // extra silence allowed for a vehicle restarting from its journal
   bool realtime = false;
   double speed = 1.0;
   bool progress = false;
+  std::int64_t progress_every = 0;  // 0: every 1 % of the run
+  bool standby = false;
   bool quiet = false;
 };
 
@@ -103,12 +109,15 @@ struct Loss {
 
 class CoordinatorProcess {
  public:
-  CoordinatorProcess(const Config& c, const sim::Scenario& sc)
+  // `resume`: the run's journal, when this process takes the run over (a standby).
+  CoordinatorProcess(const Config& c, const sim::Scenario& sc, std::optional<sim::JournalContents> resume = std::nullopt)
       : c_(c),
         sc_(sc),
         digest_(m::scenario_digest(sim::sha256_hex_of_file(c.scenario), sc.seed)),
+        resume_(std::move(resume)),
         participant_(m::Participant::create(*m::parse_vendor(c.dds), c.domain, options())),
-        presence_(participant_, m::Id(m::kCoordinatorId), m::ParticipantRole::kCoordinator),
+        presence_(participant_, m::Id(m::kCoordinatorId), m::ParticipantRole::kCoordinator,
+                  resume_ ? sim::decode_identity(resume_->header).instance_nonce : 0),
         targets_(participant_.make_writer<m::GroupTargets>()),
         control_(participant_.make_writer<m::RunControl>()),
         states_(participant_.make_reader<m::VehicleState>(reader_options())) {
@@ -127,7 +136,11 @@ class CoordinatorProcess {
   int run() {
     return formsim::process::run_guarded(
         [this] {
-          start();
+          if (resume_) {
+            take_over();
+          } else {
+            start();
+          }
           loop();
           finish();
           return 0;
@@ -227,8 +240,114 @@ class CoordinatorProcess {
     presence_.reader().set_filter(status_filter);
     if (!control_.write(rc)) throw Failure{kExitFailed, "DDS refused to write the run control"};
     run_control_ = rc;
+    create_journal(rc);
     heartbeat_->set_state(m::ParticipantState::kRunning);
     note("run '" + run_id_.str() + "' started: " + std::to_string(n) + " vehicles, ticks 0.." + std::to_string(rc.end_tick));
+  }
+
+  // ---- the journal (sim/journal.hpp): what a standby needs to take the run over ----
+  void create_journal(const m::RunControl& rc) {
+    sim::JournalIdentity who;
+    who.instance_nonce = presence_.instance_nonce();
+    who.scenario_digest = digest_;
+    who.participant = std::string(m::kCoordinatorId);
+    sim::ByteWriter w;  // the roster of the START
+    w.u32(static_cast<std::uint32_t>(rc.roster.size()));
+    for (const m::RosterEntry& e : rc.roster) {
+      w.str(e.participant_id.str());
+      w.u64(e.instance_nonce);
+      w.u32(e.process_id);
+      w.str(e.vendor.str());
+    }
+    who.extra = w.bytes();
+    const std::string path = sim::coordinator_journal_path(c_.out);
+    fs::create_directories(fs::path(path).parent_path());
+    journal_.emplace(sim::JournalWriter::create(path, sim::JournalKind::kCoordinator, sim::encode(who)));
+  }
+
+  // Instead of start(): the run is under way; admit the roster of the journal and announce it again.
+  void take_over() {
+    const sim::JournalIdentity who = sim::decode_identity(resume_->header);
+    if (resume_->kind != sim::JournalKind::kCoordinator || who.scenario_digest != digest_)
+      throw Failure{kExitBadInput, sim::coordinator_journal_path(c_.out) + " is not this scenario's coordinator journal"};
+    sim::ByteReader r(who.extra);
+    m::RunControl rc;
+    rc.header.source_id = m::Id(m::kCoordinatorId);
+    rc.header.instance_nonce = presence_.instance_nonce();
+    rc.run_id = run_id_;
+    rc.command = m::RunCommand::kStart;
+    rc.start_tick = 0;
+    rc.end_tick = sc_.ticks() - 1;
+    rc.tick_period_ns = std::llround(sc_.step_s * 1e9);
+    rc.scenario_digest = digest_;
+    const std::uint32_t n = r.count(64);
+    m::ReaderFilter admitted = states_.filter();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      m::RosterEntry e;
+      e.participant_id = m::Id(r.str());
+      e.instance_nonce = r.u64();
+      e.process_id = r.u32();
+      e.vendor = m::VendorName(r.str());
+      rc.roster.push_back(e);
+      if (Member* mb = member(e.participant_id)) {
+        mb->nonce = e.instance_nonce;
+        admitted.instances.push_back(m::AdmittedInstance{mb->pid, mb->nonce});
+        liveness_.heard(mb->pid, Clock::now());
+        vendors_.push_back(e.vendor.str());
+      }
+    }
+    admitted.admitted_only = true;
+    states_.set_filter(admitted);
+    m::ReaderFilter status_filter;
+    status_filter.instances = admitted.instances;
+    presence_.reader().set_filter(status_filter);
+    if (!control_.write(rc)) throw Failure{kExitFailed, "DDS refused to write the run control"};
+    run_control_ = rc;
+    journal_.emplace(sim::JournalWriter::append_to(sim::coordinator_journal_path(c_.out), resume_->valid_size));
+    heartbeat_->set_state(m::ParticipantState::kRunning);
+  }
+
+  void journal(std::int64_t k, const sim::CoordinatorTickInput& in, const std::vector<sim::BeaconEmission>& beacons) {
+    record_.input = in;
+    record_.beacons = beacons;
+    record_.losses.clear();
+    for (const Loss& l : losses_)
+      if (l.tick == k) record_.losses.push_back(sim::LossNote{l.vehicle, l.reason, l.silent_s, l.last_heard_wall_s, l.declared_wall_s});
+    record_bytes_.clear();
+    sim::encode(record_bytes_, record_);
+    journal_->append(record_bytes_.bytes());
+  }
+
+  // Replays the journal: the node, the members' states, the losses and decisions as the active
+  // coordinator had them; publishes the targets of the last journalled tick again (the vehicles
+  // may not have them) and returns the first tick to run live (-1: the journal has no tick).
+  std::int64_t replay_journal() {
+    const auto t0 = Clock::now();
+    std::int64_t last = -2;
+    std::optional<sim::CoordinatorTickOutput> out;
+    sim::CoordinatorRecord rec;
+    for (const std::vector<std::uint8_t>& bytes : resume_->records) {
+      sim::ByteReader r(bytes);
+      sim::decode(r, rec);
+      const std::int64_t k = rec.input.tick;
+      for (const sim::LossNote& l : rec.losses) {
+        if (Member* mb = member(m::vehicle_participant_id(l.vehicle_id))) mb->active = false;
+        losses_.push_back(Loss{l.vehicle_id, k, l.reason, l.silent_s, l.last_heard_wall_s, l.declared_wall_s});
+      }
+      out.reset();
+      if (k >= 0 && node_) {
+        out = node_->tick(k, rec.input);
+        for (const sim::DecisionValue& d : out->decisions)
+          decisions_.push_back({{"tick", d.tick}, {"kind", d.kind}, {"vehicle", d.vehicle_id}, {"reason", d.reason}});
+      }
+      last = k;
+      ticks_done_ = k + 1;
+    }
+    if (last >= -1 && last + 1 < sc_.ticks()) publish(last, out ? &*out : nullptr, rec.beacons);
+    std::fprintf(stderr, "formsim-coordinator: took over the run at tick %lld (replayed %zu journalled ticks in %.3f s)\n",
+                 static_cast<long long>(last + 1), resume_->records.size(), Seconds(Clock::now() - t0).count());
+    resume_.reset();
+    return last + 1;
   }
 
   bool all_vehicles_ready() const {
@@ -277,18 +396,24 @@ class CoordinatorProcess {
   // ---- the tick loop ----
   void loop() {
     if (node_) node_->open_telemetry(sim::coordinator_telemetry_path(c_.out));
-    // Tick -1: every vehicle's beacon of tick 0, relayed to all in GroupTargets(-1).
     std::vector<sim::BeaconEmission> beacons;
-    collect(-1);
-    if (std::none_of(members_.begin(), members_.end(), [](const Member& mb) { return mb.active; }))
-      throw Failure{kExitFailed, "every vehicle was lost before tick 0: run aborted"};
-    beacons_of(-1, beacons);
-    publish(-1, nullptr, beacons);
+    std::int64_t first = resume_ ? replay_journal() : -1;
+    if (first == -1) {  // Tick -1: every vehicle's beacon of tick 0, relayed to all in GroupTargets(-1).
+      collect(-1);
+      if (std::none_of(members_.begin(), members_.end(), [](const Member& mb) { return mb.active; }))
+        throw Failure{kExitFailed, "every vehicle was lost before tick 0: run aborted"};
+      beacons_of(-1, beacons);
+      sim::CoordinatorTickInput none;
+      none.tick = -1;
+      journal(-1, none, beacons);
+      publish(-1, nullptr, beacons);
+      first = 0;
+    }
     const std::int64_t ticks = sc_.ticks();
-    const std::int64_t every = std::max<std::int64_t>(1, ticks / 100);
+    const std::int64_t every = c_.progress_every > 0 ? c_.progress_every : std::max<std::int64_t>(1, ticks / 100);
     loop_start_ = Clock::now();
     sim::CoordinatorTickInput in;
-    for (std::int64_t k = 0; k < ticks; ++k) {
+    for (std::int64_t k = first; k < ticks; ++k) {
       collect(k);
       if (std::none_of(members_.begin(), members_.end(), [](const Member& mb) { return mb.active; }))
         throw Failure{kExitFailed, "every vehicle was lost by tick " + std::to_string(k) + ": run aborted"};
@@ -301,13 +426,14 @@ class CoordinatorProcess {
       }
       for (const Loss& l : losses_)
         if (l.tick == k) in.lost.push_back(l.vehicle);
+      if (k + 1 < ticks) beacons_of(k, beacons);
+      journal(k, in, beacons);  // before the targets of tick k leave (sim/journal.hpp)
       if (node_) {
         out = node_->tick(k, in);
         for (const sim::DecisionValue& d : out->decisions)
           decisions_.push_back({{"tick", d.tick}, {"kind", d.kind}, {"vehicle", d.vehicle_id}, {"reason", d.reason}});
       }
       if (k + 1 < ticks) {
-        beacons_of(k, beacons);
         pace(k);
         publish(k, out ? &*out : nullptr, beacons);
       }
@@ -386,8 +512,9 @@ class CoordinatorProcess {
         if (!mb.active || (it != reports_.end() && it->second.count(mb.id) != 0)) continue;
         const double silent = liveness_.silent_s(mb.pid, now);
         mb.max_silence_s = std::max(mb.max_silence_s, silent);
-        if (watching && silent > c_.loss_timeout_s)
-          declare_lost(mb, k, "silent for " + fixed(silent) + " s (loss timeout " + fixed(c_.loss_timeout_s) + " s)");
+        if (watching && silent > c_.loss_timeout_s + c_.restart_grace_s)
+          declare_lost(mb, k, "silent for " + fixed(silent) + " s (loss timeout " + fixed(c_.loss_timeout_s) + " s" +
+                                  (c_.restart_grace_s > 0 ? " + restart grace " + fixed(c_.restart_grace_s) + " s)" : ")"));
       }
       if (Seconds(now - start).count() > c_.tick_timeout_s) {
         std::vector<std::string> late;
@@ -568,6 +695,7 @@ class CoordinatorProcess {
   const Config& c_;
   const sim::Scenario& sc_;
   std::uint64_t digest_;
+  std::optional<sim::JournalContents> resume_;  // until replayed
   m::Participant participant_;
   m::Presence presence_;
   m::Writer<m::GroupTargets> targets_;
@@ -581,6 +709,9 @@ class CoordinatorProcess {
   m::Liveness liveness_;
   m::Id run_id_;
   std::optional<m::RunControl> run_control_;
+  std::optional<sim::JournalWriter> journal_;
+  sim::CoordinatorRecord record_;
+  sim::ByteWriter record_bytes_;
   m::ReaderFilter self_check_;
   m::GroupTargets g_;
   std::vector<m::VehicleState> scratch_;
@@ -618,10 +749,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when live vehicles send no state of a tick for this long [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--restart-grace", c.restart_grace_s,
+                 "Hold the lockstep this much longer than the loss timeout for a silent vehicle, so that one restarted "
+                 "from its journal rejoins instead of being declared lost [s] (docs/LOCKSTEP.md \"Faults\")")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_flag("--realtime", c.realtime, "Pace the ticks to the wall clock (the telemetry is the same) and report tick jitter");
   app.add_option("--speed", c.speed, "With --realtime: simulated seconds per wall-clock second")->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--progress", c.progress, "Print 'progress <done> <ticks>' lines on stdout");
+  app.add_option("--progress-every", c.progress_every, "With --progress: a line every N ticks (default: every 1 % of the run)")
+      ->transform(formsim::cli::decimal_range(1, 1000000000LL));
+  app.add_flag("--standby", c.standby,
+               "Hot standby: stay silent on the domain, watch the active coordinator and take the run over from "
+               "OUT/journal/coordinator.bin when it has been silent for the loss timeout (docs/LOCKSTEP.md \"Faults\")");
   app.add_flag("-q,--quiet", c.quiet, "Print errors and decisions only");
   app.footer("Example: see formsim-vehicle --help; `formsim run SCENARIO` starts all of them for you.\n"
              "Exit status: 0 done (also after losing vehicles), 1 run failed, 2 bad input.");
@@ -630,8 +770,25 @@ int main(int argc, char** argv) {
   const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
   if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
   try {
-    CoordinatorProcess p(c, *sc);
+    std::optional<sim::JournalContents> resume;
+    if (c.standby) {
+      formsim::coordinator_process::StandbyOptions so;
+      so.vendor = c.dds;
+      so.domain = c.domain;
+      so.dds_config = c.dds_config;
+      so.journal = sim::coordinator_journal_path(c.out);
+      so.scenario_digest = m::scenario_digest(sim::sha256_hex_of_file(c.scenario), sc->seed);
+      so.takeover_after_s = c.loss_timeout_s;
+      so.startup_timeout_s = c.startup_timeout_s;
+      so.quiet = c.quiet;
+      if (const std::optional<int> code = formsim::coordinator_process::stand_by(so)) return *code;
+      resume = sim::read_journal(so.journal);  // read now: the active coordinator is gone
+    }
+    CoordinatorProcess p(c, *sc, std::move(resume));
     return p.run();
+  } catch (const Failure& f) {
+    std::cerr << program << ": error: " << f.message << "\n";
+    return f.code;
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
     return kExitFailed;

@@ -135,10 +135,13 @@ volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int sig) { g_interrupted = sig; }
 
 struct Child {
-  std::string name;  // "coordinator", "vehicle-<id>"
+  std::string name;  // "coordinator", "coordinator-standby", "vehicle-<id>"
   std::string vendor;
   bool vehicle = false;
   std::vector<std::string> argv;
+  std::string restart_flag;     // appended to argv when restarted after a crash (--resume, --standby)
+  int restarts = 0;
+  bool killed_by_plan = false;  // the SIGKILL came from --kill
   pid_t pid = -1;
   int fds[2] = {-1, -1};        // its stdout, stderr
   std::string partial[2];
@@ -154,6 +157,46 @@ struct Child {
   std::string last_error;
   bool stop_sent = false;
 };
+
+// One fault of the run (--kill, or a process that crashed) and how the run recovered from it.
+struct Fault {
+  std::string process;   // as named in --kill: "vehicle-2", "coordinator" (the active one), "standby"
+  std::string pid_name;  // the child it hit
+  std::int64_t tick = 0; // ticks the run had completed when it happened
+  std::string kind;      // "kill" (--kill) | "crash" (died of a signal on its own)
+  Clock::time_point at{};
+  bool recovered = false;
+  double recovery_s = 0.0;
+  std::string recovery;  // how
+};
+
+// --kill PROCESS@TICK
+struct KillPlan {
+  std::string process;
+  std::int64_t tick = 0;
+  bool done = false;
+};
+
+KillPlan parse_kill(const std::string& spec, const std::vector<std::string>& vehicles, std::int64_t ticks, bool standby) {
+  const std::size_t at = spec.rfind('@');
+  const std::string usage = "--kill " + spec + ": expected PROCESS@TICK with PROCESS coordinator, standby or one of " +
+                            [&] {
+                              std::string v;
+                              for (const std::string& n : vehicles) v += (v.empty() ? "" : ", ") + n;
+                              return v;
+                            }() +
+                            " and TICK in 0.." + std::to_string(ticks - 1);
+  if (at == std::string::npos || at == 0 || at + 1 == spec.size()) throw std::invalid_argument(usage);
+  KillPlan k;
+  k.process = spec.substr(0, at);
+  const std::string t = spec.substr(at + 1);
+  if (t.find_first_not_of("0123456789") != std::string::npos || t.size() > 18) throw std::invalid_argument(usage);
+  k.tick = std::stoll(t);
+  const bool known = k.process == "coordinator" || (k.process == "standby" && standby) ||
+                     std::find(vehicles.begin(), vehicles.end(), k.process) != vehicles.end();
+  if (!known || k.tick >= ticks) throw std::invalid_argument(usage);
+  return k;
+}
 
 void spawn(Child& c) {
   int out[2];
@@ -192,8 +235,8 @@ void spawn(Child& c) {
 
 class Launch {
  public:
-  Launch(std::vector<Child> children, bool progress, bool quiet, std::int64_t ticks)
-      : children_(std::move(children)), progress_(progress), quiet_(quiet), ticks_(ticks) {}
+  Launch(std::vector<Child> children, bool progress, bool quiet, std::int64_t ticks, std::vector<KillPlan> kills, bool restart)
+      : children_(std::move(children)), progress_(progress), quiet_(quiet), ticks_(ticks), kills_(std::move(kills)), restart_(restart) {}
 
   // Runs every child to its end. Throws std::runtime_error when the run failed.
   void run(const std::vector<std::size_t>& order, double stagger_s) {
@@ -226,6 +269,7 @@ class Launch {
   }
 
   const std::vector<Child>& children() const { return children_; }
+  const std::vector<Fault>& faults() const { return faults_; }
   double run_wall_s() const { return run_started_ && run_ended_ ? Seconds(*run_ended_ - *run_started_).count() : 0.0; }
 
  private:
@@ -284,12 +328,15 @@ class Launch {
       long long total = 0;
       if (std::sscanf(text.c_str(), "progress %lld %lld", &done, &total) == 2) {
         if (!run_started_) run_started_ = Clock::now();
+        ticks_done_ = done;
+        inject(done);
         if (done == total) run_ended_ = Clock::now();
         show_progress(done, total);
         return;
       }
     }
     if (c.log) c.log << text << std::endl;  // flushed: the log is for diagnosing a run that hangs
+    recovered(c, text);
     if (text.find("started: ") != std::string::npos && !c.vehicle && !run_started_) run_started_ = Clock::now();
     const bool error = text.find("error") != std::string::npos || text.find("cannot start") != std::string::npos;
     if (error) c.last_error = text;
@@ -346,6 +393,14 @@ class Launch {
       return;
     }
     if (c.exit_code == 0 || !failure_.empty() || c.stop_sent) return;
+    if (run_started_ && restart_ && c.term_signal != 0 && c.restarts < kMaxRestarts) {
+      restart(c);
+      return;
+    }
+    if (!c.vehicle && another_coordinator_running(c)) {
+      note("[launcher] " + c.name + " " + how(c) + " during the run; the other coordinator takes over");
+      return;
+    }
     if (!c.vehicle) {
       failure_ = "formsim-coordinator " + how(c) + (c.last_error.empty() ? "" : ": " + strip(c.last_error));
       stop_all_async();
@@ -358,6 +413,88 @@ class Launch {
       std::fprintf(stderr, "[launcher] %s %s during the run; the coordinator decides (docs/LOCKSTEP.md: losing a participant)\n",
                    c.name.c_str(), how(c).c_str());
     }
+  }
+
+  static constexpr int kMaxRestarts = 20;
+
+  void note(const std::string& text) {
+    if (progress_shown_) std::fprintf(stderr, "\n");
+    progress_shown_ = false;
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
+
+  bool another_coordinator_running(const Child& c) const {
+    return std::any_of(children_.begin(), children_.end(), [&](const Child& o) { return &o != &c && !o.vehicle && o.running; });
+  }
+
+  // The child a --kill name means now: "coordinator" is whichever coordinator runs the lockstep.
+  Child* target(const std::string& process) {
+    for (Child& c : children_) {
+      if (!c.running) continue;
+      if (process == "coordinator" && !c.vehicle && c.name == active_coordinator_) return &c;
+      if (process == "standby" && !c.vehicle && c.name != active_coordinator_) return &c;
+      if (c.vehicle && c.name == process) return &c;
+    }
+    return nullptr;
+  }
+
+  // Sends SIGKILL for every --kill whose tick the run has reached.
+  void inject(std::int64_t done) {
+    for (KillPlan& k : kills_) {
+      if (k.done || done < k.tick) continue;
+      Child* c = target(k.process);
+      if (c == nullptr) continue;  // not running now (restarting): tried again at the next progress line
+      k.done = true;
+      ::kill(c->pid, SIGKILL);
+      c->killed_by_plan = true;
+      faults_.push_back(Fault{k.process, c->name, done, "kill", Clock::now()});
+      note("[launcher] --kill " + k.process + "@" + std::to_string(k.tick) + ": SIGKILL to " + c->name + " (pid " +
+           std::to_string(c->pid) + ") after tick " + std::to_string(done));
+    }
+  }
+
+  // A crashed process starts again: a vehicle from its journal, a coordinator as the standby.
+  void restart(Child& c) {
+    const bool planned = c.killed_by_plan;
+    c.killed_by_plan = false;
+    if (!planned)
+      faults_.push_back(Fault{c.vehicle ? c.name : (c.name == active_coordinator_ ? "coordinator" : "standby"), c.name, ticks_done_,
+                              "crash", Clock::now()});
+    ++c.restarts;
+    if (c.restarts == 1) c.argv.push_back(c.restart_flag);
+    for (int& fd : c.fds)
+      if (fd >= 0) {
+        ::close(fd);
+        fd = -1;
+      }
+    c.partial[0].clear();
+    c.partial[1].clear();
+    c.term_signal = 0;
+    c.exit_code = -1;
+    spawn(c);
+    c.log << "# restarted (" << c.restart_flag << "), pid " << c.pid << std::endl;
+    note("[launcher] " + c.name + " " + "died during the run; restarted it " + c.restart_flag + " (pid " + std::to_string(c.pid) +
+         ", --restart-on-crash)");
+  }
+
+  // Lines that end a fault: a vehicle resumed from its journal, a coordinator took the run over.
+  void recovered(const Child& c, const std::string& text) {
+    const bool resumed = c.vehicle && text.find("resumed at tick") != std::string::npos;
+    const bool took_over = !c.vehicle && text.find("took over the run") != std::string::npos;
+    const bool standing_by = !c.vehicle && text.find("standing by") != std::string::npos;
+    if (took_over) active_coordinator_ = c.name;
+    if (!resumed && !took_over && !standing_by) return;
+    for (Fault& f : faults_) {
+      if (f.recovered) continue;
+      const bool coordinator = f.process == "coordinator";
+      if ((resumed && f.pid_name == c.name) || (took_over && coordinator) || (standing_by && !coordinator && f.pid_name == c.name)) {
+        f.recovered = true;
+        f.recovery_s = Seconds(Clock::now() - f.at).count();
+        const std::size_t p = text.find(resumed ? "resumed" : took_over ? "took over" : "standing by");
+        f.recovery = c.name + " " + text.substr(p);
+      }
+    }
+    note("[" + c.name + "] " + text);
   }
 
   static std::string strip(const std::string& line) {
@@ -420,6 +557,11 @@ class Launch {
   std::optional<Clock::time_point> coordinator_done_;
   std::optional<Clock::time_point> stop_sent_at_;
   std::string failure_;
+  std::vector<KillPlan> kills_;
+  bool restart_;
+  std::vector<Fault> faults_;
+  std::string active_coordinator_ = "coordinator";
+  std::int64_t ticks_done_ = 0;
 };
 
 std::string vendor_of(const LauncherOptions& o, bool coordinator, std::size_t vehicle_index) {
@@ -475,6 +617,23 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->capture_default_str()
       ->group(group);
   run.add_flag("-q,--quiet", o.quiet, "Print only errors, warnings and decisions of the processes")->group(group);
+  run.add_option("--kill", o.kills,
+                 "Fault injection: SIGKILL PROCESS when the run has completed TICK ticks; PROCESS is coordinator (the "
+                 "active one), standby or vehicle-N; repeatable (summary.json distributed.faults)")
+      ->type_name("PROCESS@TICK")
+      ->group(group);
+  run.add_flag("--restart-on-crash", o.restart_on_crash,
+               "Restart a process that dies during the run: a vehicle resumes from its journal, a coordinator comes back "
+               "as the standby (docs/LOCKSTEP.md \"Faults\")")
+      ->group(group);
+  run.add_option("--restart-grace", o.restart_grace_s,
+                 "With --restart-on-crash: how much longer than the loss timeout the coordinator waits for a restarting vehicle [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  run.add_flag("--standby-coordinator", o.standby_coordinator,
+               "Start a second coordinator that takes the lockstep over when the active one dies (same telemetry)")
+      ->group(group);
   run.add_option("--vehicle-exe", o.vehicle_exe, "formsim-vehicle to start (default: next to formsim)")->group(group);
   run.add_option("--coordinator-exe", o.coordinator_exe, "formsim-coordinator to start (default: next to formsim)")->group(group);
 }
@@ -502,15 +661,23 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
+  std::vector<std::string> vehicle_names;
+  for (const sim::VehicleSpec& v : sc.vehicles) vehicle_names.push_back("vehicle-" + std::to_string(v.id));
+  std::vector<KillPlan> kills;
+  for (const std::string& k : o.kills) kills.push_back(parse_kill(k, vehicle_names, sc.ticks(), o.standby_coordinator));
   std::vector<Child> children;
-  {
+  for (int standby = 0; standby <= (o.standby_coordinator ? 1 : 0); ++standby) {
     Child c;
-    c.name = "coordinator";
+    c.name = standby ? "coordinator-standby" : "coordinator";
     c.vendor = vendor_of(o, true, 0);
     c.argv = {coordinator_exe};
     common(c.argv, c.vendor);
     c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", exact(o.loss_timeout_s)});
+    if (!kills.empty()) c.argv.insert(c.argv.end(), {"--progress-every", "1"});  // --kill at the tick
+    if (o.restart_on_crash) c.argv.insert(c.argv.end(), {"--restart-grace", exact(o.restart_grace_s)});
     if (o.realtime) c.argv.insert(c.argv.end(), {"--realtime", "--speed", exact(o.speed)});
+    if (standby) c.argv.push_back("--standby");
+    c.restart_flag = "--standby";
     children.push_back(std::move(c));
   }
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
@@ -522,6 +689,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
     c.argv.insert(c.argv.end(), {"--coordinator-timeout", exact(std::max(2.0, 4.0 * o.loss_timeout_s))});
+    c.restart_flag = "--resume";
     children.push_back(std::move(c));
   }
   for (Child& c : children) {
@@ -533,7 +701,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   std::vector<std::size_t> order(children.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   if (o.order == "vehicles-first") {
-    std::rotate(order.begin(), order.begin() + 1, order.end());
+    std::rotate(order.begin(), order.begin() + (o.standby_coordinator ? 2 : 1), order.end());
   } else if (o.order == "reverse") {
     std::reverse(order.begin(), order.end());
   } else if (o.order == "random") {
@@ -546,7 +714,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     std::fprintf(stderr, "formsim run: %s as %zu processes on DDS domain %d: %s\n", sc.name.c_str(), children.size(),
                  domain.domain(), started.c_str());
 
-  Launch launch(std::move(children), show_progress, o.quiet, sc.ticks());
+  Launch launch(std::move(children), show_progress, o.quiet, sc.ticks(), std::move(kills), o.restart_on_crash);
   const auto t0 = Clock::now();
   launch.run(order, o.start_stagger_s);
   const double total_wall_s = Seconds(Clock::now() - t0).count();
@@ -583,6 +751,14 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     procs.push_back(p);
   }
   d["processes"] = procs;
+  nlohmann::json faults = nlohmann::json::array();
+  for (const Fault& f : launch.faults()) {
+    nlohmann::json j{{"process", f.process}, {"child", f.pid_name}, {"tick", f.tick}, {"kind", f.kind}, {"recovered", f.recovered}};
+    j["recovery_s"] = f.recovered ? nlohmann::json(f.recovery_s) : nlohmann::json(nullptr);
+    if (f.recovered) j["recovery"] = f.recovery;
+    faults.push_back(j);
+  }
+  d["faults"] = faults;
   d["rejected_samples"] = rejected;
   if (co.is_object()) {
     d["losses"] = co.value("losses", nlohmann::json::array());

@@ -7,7 +7,7 @@
 //
 //   OUT/telemetry/vehicle-<id>.csv, coordinator.csv, formation.csv   (hashed: telemetry_sha256)
 //   OUT/summary.json                 + "distributed": domain, per-process vendor/exit/wall/peak RSS,
-//                                      losses, rejected samples
+//                                      losses, rejected samples, faults (--kill, crashes, recoveries)
 //   OUT/stats/<participant>.json     what each process counted (docs/LOCKSTEP.md)
 //   OUT/logs/<participant>.log       everything each process printed
 //
@@ -43,6 +43,13 @@ struct LauncherOptions {
   double speed = 1.0;
   bool quiet = false;
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;  // passed to every child (formsim run --max-telemetry-gb)
+  // Faults (docs/LOCKSTEP.md "Faults"): SIGKILL PROCESS when the run reaches TICK ("vehicle-2@2000",
+  // "coordinator@1000": the active coordinator, "standby@500"); restart crashed processes from their
+  // journals; a second coordinator that takes over when the active one dies.
+  std::vector<std::string> kills;
+  bool restart_on_crash = false;
+  double restart_grace_s = 5.0;  // the coordinator holds the lockstep this much longer for a restarting vehicle
+  bool standby_coordinator = false;
 };
 
 // Registers --dds, --domain, --dds-config, --order, ... on the `run` subcommand.

@@ -41,6 +41,7 @@
 #include "messaging/lockstep.hpp"
 #include "messaging/participant.hpp"
 #include "messaging/presence.hpp"
+#include "sim/journal.hpp"
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
@@ -65,6 +66,7 @@ struct Config : formsim::process::ProcessOptions {
   double coordinator_timeout_s = 2.0;
   double tick_timeout_s = 60.0;
   bool quiet = false;
+  bool resume = false;  // --resume: go on from OUT/journal/vehicle-<id>.bin (a restart after a crash)
 };
 
 // Exit codes beyond formsim::process's 1 (failed) and 2 (bad input); see the header.
@@ -79,9 +81,11 @@ class VehicleProcess {
         me_(static_cast<sim::VehicleId>(c.id)),
         digest_(digest(c, sc)),
         my_id_(m::vehicle_participant_id(me_)),
+        resume_(load_resume(c, me_, digest_)),
         node_(sc, me_),  // its telemetry file is opened once the run has admitted this process (loop())
         participant_(m::Participant::create(*m::parse_vendor(c.dds), c.domain, options())),
-        presence_(participant_, my_id_, m::ParticipantRole::kVehicle),
+        presence_(participant_, my_id_, m::ParticipantRole::kVehicle,
+                  resume_ ? sim::decode_identity(resume_->header).instance_nonce : 0),
         states_(participant_.make_writer<m::VehicleState>()),
         truth_(participant_.make_writer<m::TruthTelemetry>()),
         targets_(participant_.make_reader<m::GroupTargets>(reader_options())),
@@ -137,6 +141,16 @@ class VehicleProcess {
     m::ReaderOptions o;
     for (sim::VehicleId v : sc_.vehicle_ids()) o.filter.known_ids.push_back(m::vehicle_participant_id(v));
     return o;
+  }
+  // The journal of the crashed instance this process replaces, if --resume and it has one.
+  static std::optional<sim::JournalContents> load_resume(const Config& c, sim::VehicleId id, std::uint64_t digest) {
+    const std::string path = sim::vehicle_journal_path(c.out, id);
+    if (!c.resume || !fs::exists(path)) return std::nullopt;
+    sim::JournalContents j = sim::read_journal(path);
+    const sim::JournalIdentity who = sim::decode_identity(j.header);
+    if (j.kind != sim::JournalKind::kVehicle || who.participant != m::vehicle_participant_id(id).str() || who.scenario_digest != digest)
+      throw Failure{kExitBadInput, path + " is the journal of " + who.participant + " of another scenario or seed: cannot resume"};
+    return j;
   }
   static std::uint64_t digest(const Config& c, const sim::Scenario& sc) {
     return m::scenario_digest(sim::sha256_hex_of_file(c.scenario), sc.seed);
@@ -249,13 +263,11 @@ class VehicleProcess {
     node_.open_telemetry(sim::vehicle_telemetry_path(c_.out, me_));
     heartbeat_->set_state(m::ParticipantState::kRunning);
     note("run '" + rc.run_id.str() + "' started: ticks " + std::to_string(rc.start_tick) + ".." + std::to_string(rc.end_tick));
-    // Tick -1: only the beacon of tick 0, so the coordinator can hand every vehicle the others'.
     m::VehicleState s;
-    formsim::vehicle_process::initial_state(node_.initial_beacon(), s);
-    publish(s, -1);
+    const std::int64_t first = resume_journal(s);
     const auto loop_start = Clock::now();
     sim::VehicleTickInput in;
-    for (std::int64_t k = rc.start_tick; k <= rc.end_tick; ++k) {
+    for (std::int64_t k = first; k <= rc.end_tick; ++k) {
       const m::GroupTargets& g = wait_targets(k - 1);
       bool in_formation = false;
       try {
@@ -268,6 +280,7 @@ class VehicleProcess {
         throw Failure{kExitDropped, "the coordinator dropped " + my_id_.str() + " from the formation at tick " +
                                         std::to_string(k - 1) + " (declared lost); stopping"};
       }
+      journal_->append(journal_bytes(in));  // before the state of tick k leaves (sim/journal.hpp)
       sim::VehicleTickOutput out;
       try {
         out = node_.tick(k, in);
@@ -289,6 +302,43 @@ class VehicleProcess {
       ticks_ = k - rc.start_tick + 1;
     }
     loop_wall_s_ = Seconds(Clock::now() - loop_start).count();
+  }
+
+  // Publishes the state the coordinator waits for first and returns the first live tick: after a
+  // crash, the node replays its journal (rewriting its telemetry rows) and sends the state of the
+  // last journalled tick again; otherwise tick -1, only the beacon of tick 0.
+  std::int64_t resume_journal(m::VehicleState& s) {
+    const std::string path = sim::vehicle_journal_path(c_.out, me_);
+    if (resume_) {
+      const auto t0 = Clock::now();
+      const sim::VehicleReplay r = sim::replay(node_, *resume_);
+      journal_.emplace(sim::JournalWriter::append_to(path, resume_->valid_size));
+      if (r.last_tick >= 0) {
+        formsim::vehicle_process::to_wire(r.last_output, s);
+        publish(s, r.last_tick);
+      } else {
+        formsim::vehicle_process::initial_state(node_.initial_beacon(), s);
+        publish(s, -1);
+      }
+      std::cerr << "formsim-vehicle " << me_ << ": resumed at tick " << r.last_tick + 1 << " (replayed "
+                << resume_->records.size() << " ticks of the journal in " << Seconds(Clock::now() - t0).count() << " s)\n";
+      resume_.reset();
+      return r.last_tick + 1;
+    }
+    sim::JournalIdentity who;
+    who.instance_nonce = presence_.instance_nonce();
+    who.scenario_digest = digest_;
+    who.participant = my_id_.str();
+    fs::create_directories(fs::path(path).parent_path());
+    journal_.emplace(sim::JournalWriter::create(path, sim::JournalKind::kVehicle, sim::encode(who)));
+    formsim::vehicle_process::initial_state(node_.initial_beacon(), s);
+    publish(s, -1);
+    return run_control_->start_tick;
+  }
+  std::vector<std::uint8_t> journal_bytes(const sim::VehicleTickInput& in) {
+    journal_scratch_.clear();
+    sim::encode(journal_scratch_, in);
+    return journal_scratch_.bytes();
   }
 
   void publish(m::VehicleState& s, std::int64_t tick) {
@@ -395,6 +445,7 @@ class VehicleProcess {
   sim::VehicleId me_;
   std::uint64_t digest_;
   m::Id my_id_;
+  std::optional<sim::JournalContents> resume_;  // until replayed
   sim::VehicleNode node_;
   m::Participant participant_;
   m::Presence presence_;
@@ -407,6 +458,8 @@ class VehicleProcess {
   m::Liveness liveness_;
   m::ReaderFilter self_check_;
   std::optional<m::RunControl> run_control_;
+  std::optional<sim::JournalWriter> journal_;
+  sim::ByteWriter journal_scratch_;
   bool admitted_ = false;
   std::uint64_t coordinator_nonce_ = 0;
   std::uint64_t coordinator_heartbeat_ = 0;
@@ -442,6 +495,9 @@ int main(int argc, char** argv) {
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when one tick's targets take longer than this [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("-q,--quiet", c.quiet, "Print errors only");
+  app.add_flag("--resume", c.resume,
+               "Restart after a crash: replay OUT/journal/vehicle-<id>.bin, rejoin the run as the same admitted process "
+               "and go on from the last journalled tick (docs/LOCKSTEP.md \"Faults\"); without a journal, start normally");
   app.footer("Example (one terminal per process, any start order; the same --domain everywhere):\n"
              "  formsim-coordinator --scenario scenarios/formation-converse.toml --domain 7 --out out/conv\n"
              "  formsim-vehicle --id 1 --scenario scenarios/formation-converse.toml --domain 7 --out out/conv\n"
@@ -462,6 +518,9 @@ int main(int argc, char** argv) {
   try {
     VehicleProcess p(c, *sc);
     return p.run();
+  } catch (const Failure& f) {  // a journal that cannot be resumed
+    std::cerr << program << " " << c.id << ": error: " << f.message << "\n";
+    return f.code;
   } catch (const std::exception& e) {
     std::cerr << program << " " << c.id << ": error: " << e.what() << "\n";
     return kExitFailed;
