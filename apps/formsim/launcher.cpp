@@ -387,7 +387,7 @@ class Launch {
     return "exited with status " + std::to_string(c.exit_code);
   }
 
-  void ended(const Child& c) {
+  void ended(Child& c) {
     if (c.exit_code == 0 && !c.vehicle) {  // the run is complete: give the vehicles a moment to finish
       coordinator_done_ = Clock::now();
       return;
@@ -403,6 +403,10 @@ class Launch {
     }
     if (!c.vehicle) {
       failure_ = "formsim-coordinator " + how(c) + (c.last_error.empty() ? "" : ": " + strip(c.last_error));
+      if (run_started_ && c.term_signal != 0) {  // no coordinator left: the vehicles see it and stop by themselves
+        vehicles_deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(coordinator_timeout_s_ + 3.0));
+        return;
+      }
       stop_all_async();
     } else if (!run_started_) {
       failure_ = c.name + " " + how(c) + " before the run started" + (c.last_error.empty() ? "" : ": " + strip(c.last_error));
@@ -438,16 +442,29 @@ class Launch {
     return nullptr;
   }
 
-  // Sends SIGKILL for every --kill whose tick the run has reached.
+  static Fault fault(const std::string& process, const std::string& child, std::int64_t tick, const char* kind) {
+    Fault f;
+    f.process = process;
+    f.pid_name = child;
+    f.tick = tick;
+    f.kind = kind;
+    f.at = Clock::now();
+    return f;
+  }
+
+  // Sends SIGKILL for every --kill whose tick the run has reached. With --restart-on-crash, one
+  // fault at a time: a kill waits until the previous fault has recovered (so two kills never leave
+  // the run without both coordinators or hit a process that is still replaying).
   void inject(std::int64_t done) {
     for (KillPlan& k : kills_) {
       if (k.done || done < k.tick) continue;
+      if (restart_ && std::any_of(faults_.begin(), faults_.end(), [](const Fault& f) { return !f.recovered; })) return;
       Child* c = target(k.process);
       if (c == nullptr) continue;  // not running now (restarting): tried again at the next progress line
       k.done = true;
       ::kill(c->pid, SIGKILL);
       c->killed_by_plan = true;
-      faults_.push_back(Fault{k.process, c->name, done, "kill", Clock::now()});
+      faults_.push_back(fault(k.process, c->name, done, "kill"));
       note("[launcher] --kill " + k.process + "@" + std::to_string(k.tick) + ": SIGKILL to " + c->name + " (pid " +
            std::to_string(c->pid) + ") after tick " + std::to_string(done));
     }
@@ -458,8 +475,7 @@ class Launch {
     const bool planned = c.killed_by_plan;
     c.killed_by_plan = false;
     if (!planned)
-      faults_.push_back(Fault{c.vehicle ? c.name : (c.name == active_coordinator_ ? "coordinator" : "standby"), c.name, ticks_done_,
-                              "crash", Clock::now()});
+      faults_.push_back(fault(c.vehicle ? c.name : (c.name == active_coordinator_ ? "coordinator" : "standby"), c.name, ticks_done_, "crash"));
     ++c.restarts;
     if (c.restarts == 1) c.argv.push_back(c.restart_flag);
     for (int& fd : c.fds)
@@ -516,6 +532,7 @@ class Launch {
   void escalate() {
     const auto now = Clock::now();
     if (coordinator_done_ && !stop_sent_at_ && now - *coordinator_done_ > std::chrono::seconds(10)) stop_all_async();
+    if (vehicles_deadline_ && !stop_sent_at_ && now > *vehicles_deadline_) stop_all_async();
     if (stop_sent_at_ && now - *stop_sent_at_ > std::chrono::seconds(5))
       for (Child& c : children_)
         if (c.running) ::kill(c.pid, SIGKILL);
@@ -556,12 +573,16 @@ class Launch {
   std::optional<Clock::time_point> run_ended_;
   std::optional<Clock::time_point> coordinator_done_;
   std::optional<Clock::time_point> stop_sent_at_;
+  std::optional<Clock::time_point> vehicles_deadline_;
   std::string failure_;
   std::vector<KillPlan> kills_;
   bool restart_;
   std::vector<Fault> faults_;
   std::string active_coordinator_ = "coordinator";
   std::int64_t ticks_done_ = 0;
+
+ public:
+  double coordinator_timeout_s_ = 8.0;  // the vehicles' --coordinator-timeout
 };
 
 std::string vendor_of(const LauncherOptions& o, bool coordinator, std::size_t vehicle_index) {
@@ -661,6 +682,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
+  const double coordinator_timeout_s = std::max(2.0, 4.0 * o.loss_timeout_s);
   std::vector<std::string> vehicle_names;
   for (const sim::VehicleSpec& v : sc.vehicles) vehicle_names.push_back("vehicle-" + std::to_string(v.id));
   std::vector<KillPlan> kills;
@@ -688,7 +710,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     c.argv = {vehicle_exe, "--id", std::to_string(sc.vehicles[i].id)};
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
-    c.argv.insert(c.argv.end(), {"--coordinator-timeout", exact(std::max(2.0, 4.0 * o.loss_timeout_s))});
+    c.argv.insert(c.argv.end(), {"--coordinator-timeout", exact(coordinator_timeout_s)});
     c.restart_flag = "--resume";
     children.push_back(std::move(c));
   }
@@ -715,6 +737,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
                  domain.domain(), started.c_str());
 
   Launch launch(std::move(children), show_progress, o.quiet, sc.ticks(), std::move(kills), o.restart_on_crash);
+  launch.coordinator_timeout_s_ = coordinator_timeout_s;
   const auto t0 = Clock::now();
   launch.run(order, o.start_stagger_s);
   const double total_wall_s = Seconds(Clock::now() - t0).count();

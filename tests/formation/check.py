@@ -182,6 +182,43 @@ def rejections(out, inject_out):
         fail("the second vehicle-2's status was not rejected as duplicate_id")
 
 
+def faults(out, expected):
+    """Every fault of distributed.faults recovered, the expected number of them, no vehicle lost."""
+    d = load(out)["distributed"]
+    fs = d.get("faults", [])
+    for f in fs:
+        rec = f"recovered in {f['recovery_s']:.3f} s: {f.get('recovery', '')}" if f["recovered"] else "NOT recovered"
+        print(f"  fault {f['kind']:<5} {f['process']:<11} ({f['child']}) after tick {f['tick']:>5}: {rec}")
+    if len(fs) != int(expected):
+        fail(f"{len(fs)} faults in summary.json, expected {expected}")
+    if not all(f["recovered"] for f in fs):
+        fail("a fault did not recover")
+    if d.get("losses"):
+        fail("vehicles were declared lost: " + json.dumps(d["losses"]))
+
+
+def rows_intact(out, min_ticks):
+    """Every telemetry file: whole lines only, each row as wide as the header, ticks 0, 1, 2, ..."""
+    tel = os.path.join(out, "telemetry")
+    for name in sorted(os.listdir(tel)):
+        if not name.endswith(".csv") or name == "formation.csv":
+            continue
+        with open(os.path.join(tel, name), newline="") as f:
+            text = f.read()
+        if text and not text.endswith("\n"):
+            fail(f"{name}: the last row is cut off")
+        rows = list(csv.reader(text.splitlines()))
+        header, body = rows[0], rows[1:]
+        if any(len(r) != len(header) for r in body):
+            fail(f"{name}: a row has another number of fields than the header")
+        ticks = [int(r[header.index("tick")]) for r in body]
+        if ticks != list(range(len(ticks))):
+            fail(f"{name}: ticks are not 0, 1, 2, ... (a row lost or duplicated)")
+        print(f"  {name}: {len(ticks)} whole rows, ticks 0..{len(ticks) - 1}")
+        if len(ticks) < int(min_ticks):
+            fail(f"{name}: only {len(ticks)} rows, expected at least {min_ticks}")
+
+
 def main():
     if len(sys.argv) < 3:
         print(__doc__.strip(), file=sys.stderr)
@@ -197,6 +234,10 @@ def main():
         relative_rms(out)
     elif check == "vehicle-lost":
         vehicle_lost(out, *rest)
+    elif check == "rows-intact":
+        rows_intact(out, *rest)
+    elif check == "faults":
+        faults(out, *rest)
     elif check == "rejections":
         rejections(out, *rest)
     else:

@@ -224,6 +224,56 @@ case "$case_name" in
     $check processes "$work/clone/out/formation-converse" || exit 1
     ;;
 
+  faults)
+    # The acceptance command of the faults work (docs/LOCKSTEP.md "Faults"): the active coordinator
+    # and two vehicles killed with SIGKILL; the standby takes over, the vehicles resume from their
+    # journals; three recovered faults and the in-process telemetry.
+    dds=${args[0]}
+    inprocess inproc formation-converse
+    distributed dist formation-converse --dds "$dds" --standby-coordinator --restart-on-crash \
+      --kill coordinator@1000 --kill vehicle-2@2000 --kill vehicle-3@2500
+    $check same-hash "$work/inproc" "$work/dist" || exit 1
+    $check faults "$work/dist" 3 || exit 1
+    ;;
+
+  chaos)
+    # Seeded chaos: random SIGKILLs of random processes (both coordinators among them: the first
+    # `coordinator` kill hits the primary, the next one the former standby, which took over), one at
+    # a time (the launcher waits for each recovery) -> the in-process telemetry.
+    seed=${args[0]} dds=${args[1]}
+    mapfile -t kills < <(python3 - "$seed" <<'PY'
+import random, sys
+r = random.Random(int(sys.argv[1]))
+procs = ["coordinator", "coordinator", "standby"] + [r.choice(["vehicle-1", "vehicle-2", "vehicle-3"]) for _ in range(3)]
+r.shuffle(procs)
+ticks = sorted(r.sample(range(100, 3900), len(procs)))
+for p, t in zip(procs, ticks):
+    print(f"--kill={p}@{t}")
+PY
+)
+    echo "chaos seed $seed: ${kills[*]}" >&2
+    inprocess inproc formation-converse
+    distributed dist formation-converse --dds "$dds" --standby-coordinator --restart-on-crash "${kills[@]}"
+    $check same-hash "$work/inproc" "$work/dist" || exit 1
+    $check faults "$work/dist" "${#kills[@]}" || exit 1
+    ;;
+
+  no-coordinator-left)
+    # The standby, then the primary killed with no restarts: the vehicles stop within their
+    # coordinator timeout with one line naming the coordinator, every telemetry row written is intact.
+    out="$work/nocoord"
+    timeout 120 "$formsim" run "$scen/formation-converse.toml" --out "$out" --no-plots --domain "$domain" --dds mixed \
+      --standby-coordinator --loss-timeout 1 --kill standby@500 --kill coordinator@1500 >"$work/nocoord.out" 2>"$work/nocoord.err"
+    status=$?
+    [[ $status == 1 ]] || die "formsim run exited $status, not 1, with no coordinator left"
+    for v in 1 2 3; do
+      line=$(grep "error: lost the coordinator" "$out/logs/vehicle-$v.log") || die "vehicle-$v did not say it lost the coordinator"
+      [[ $(wc -l <<<"$line") == 1 ]] || die "vehicle-$v: more than one line"
+      echo "vehicle-$v: $line" >&2
+    done
+    $check rows-intact "$out" 1500 || exit 1
+    ;;
+
   *) die "unknown case '$case_name'" ;;
 esac
 echo "PASS: $case_name ${args[*]}"
