@@ -1,6 +1,7 @@
 #include "sim/journal.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -312,6 +313,29 @@ void JournalWriter::write_all(const std::vector<std::uint8_t>& b) {
   }
 }
 
+std::optional<JournalLock> JournalLock::try_acquire(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return std::nullopt;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return std::nullopt;
+  }
+  return JournalLock(fd);
+}
+
+JournalLock& JournalLock::operator=(JournalLock&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+JournalLock::~JournalLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 JournalContents read_journal(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": no journal to resume from");
@@ -375,6 +399,7 @@ VehicleReplay replay(VehicleNode& node, const JournalContents& journal) {
 std::string vehicle_journal_path(const std::string& out_dir, VehicleId id) {
   return (std::filesystem::path(out_dir) / "journal" / ("vehicle-" + std::to_string(id) + ".bin")).string();
 }
+std::string lock_path(const std::string& journal_path) { return journal_path + ".lock"; }
 std::string coordinator_journal_path(const std::string& out_dir) {
   return (std::filesystem::path(out_dir) / "journal" / "coordinator.bin").string();
 }

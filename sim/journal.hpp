@@ -17,6 +17,7 @@
 // was writing: the reader stops at the first incomplete or corrupt record (a torn tail).
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,26 @@ class JournalWriter {
   std::string path_;
 };
 
+// An exclusive lock (flock) on a journal file: held by the process that writes the journal,
+// released by the kernel when that process dies, however it dies. A coordinator standby takes the
+// run over only once it holds the lock, so two coordinators never drive one run (fencing), also
+// when the active one is merely stalled.
+class JournalLock {
+ public:
+  // The lock on `path` (a lock file beside the journal, created if needed: the writer takes it
+  // before it creates the journal), or nullopt while another process holds it.
+  static std::optional<JournalLock> try_acquire(const std::string& path);
+  JournalLock(JournalLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  JournalLock& operator=(JournalLock&& o) noexcept;
+  JournalLock(const JournalLock&) = delete;
+  JournalLock& operator=(const JournalLock&) = delete;
+  ~JournalLock();
+
+ private:
+  explicit JournalLock(int fd) : fd_(fd) {}
+  int fd_;
+};
+
 struct JournalContents {
   JournalKind kind = JournalKind::kVehicle;
   std::vector<std::uint8_t> header;
@@ -158,5 +179,6 @@ VehicleReplay replay(VehicleNode& node, const JournalContents& journal);
 // OUT/journal/vehicle-<id>.bin and OUT/journal/coordinator.bin (outside telemetry/: not hashed).
 std::string vehicle_journal_path(const std::string& out_dir, VehicleId id);
 std::string coordinator_journal_path(const std::string& out_dir);
+std::string lock_path(const std::string& journal_path);  // <journal>.lock
 
 }  // namespace formsim::sim

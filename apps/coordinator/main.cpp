@@ -262,6 +262,9 @@ class CoordinatorProcess {
     who.extra = w.bytes();
     const std::string path = sim::coordinator_journal_path(c_.out);
     fs::create_directories(fs::path(path).parent_path());
+    // Locked before the journal exists, released when this process ends: the standby's signal.
+    journal_lock_ = sim::JournalLock::try_acquire(sim::lock_path(path));
+    if (!journal_lock_) throw Failure{kExitFailed, sim::lock_path(path) + ": another coordinator holds it (one run per output folder)"};
     journal_.emplace(sim::JournalWriter::create(path, sim::JournalKind::kCoordinator, sim::encode(who)));
   }
 
@@ -710,6 +713,7 @@ class CoordinatorProcess {
   m::Id run_id_;
   std::optional<m::RunControl> run_control_;
   std::optional<sim::JournalWriter> journal_;
+  std::optional<sim::JournalLock> journal_lock_;
   sim::CoordinatorRecord record_;
   sim::ByteWriter record_bytes_;
   m::ReaderFilter self_check_;
@@ -771,6 +775,7 @@ int main(int argc, char** argv) {
   if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
   try {
     std::optional<sim::JournalContents> resume;
+    std::optional<sim::JournalLock> lock;  // held while this process is the active coordinator of a run
     if (c.standby) {
       formsim::coordinator_process::StandbyOptions so;
       so.vendor = c.dds;
@@ -778,10 +783,9 @@ int main(int argc, char** argv) {
       so.dds_config = c.dds_config;
       so.journal = sim::coordinator_journal_path(c.out);
       so.scenario_digest = m::scenario_digest(sim::sha256_hex_of_file(c.scenario), sc->seed);
-      so.takeover_after_s = c.loss_timeout_s;
       so.startup_timeout_s = c.startup_timeout_s;
       so.quiet = c.quiet;
-      if (const std::optional<int> code = formsim::coordinator_process::stand_by(so)) return *code;
+      if (const std::optional<int> code = formsim::coordinator_process::stand_by(so, lock)) return *code;
       resume = sim::read_journal(so.journal);  // read now: the active coordinator is gone
     }
     CoordinatorProcess p(c, *sc, std::move(resume));

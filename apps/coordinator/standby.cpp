@@ -31,7 +31,7 @@ std::optional<std::uint64_t> run_nonce(const std::string& journal, std::uint64_t
 }
 }  // namespace
 
-std::optional<int> stand_by(const StandbyOptions& o) {
+std::optional<int> stand_by(const StandbyOptions& o, std::optional<sim::JournalLock>& lock) {
   m::ParticipantOptions po;
   po.name = "coordinator-standby";
   po.config_dir = o.dds_config;
@@ -63,9 +63,9 @@ std::optional<int> stand_by(const StandbyOptions& o) {
         last_heard = now;
       }
     }
-    const double silent = Seconds(now - last_heard).count();
-    if (nonce && silent > o.takeover_after_s) {
-      std::cerr << "formsim-coordinator: the active coordinator has been silent for " << silent << " s: taking over\n";
+    if (nonce && (lock = sim::JournalLock::try_acquire(sim::lock_path(o.journal)))) {
+      std::cerr << "formsim-coordinator: the active coordinator is gone (it released the journal's lock; silent for "
+                << Seconds(now - last_heard).count() << " s): taking over\n";
       return std::nullopt;
     }
     if (!nonce && Seconds(now - started).count() > o.startup_timeout_s) {

@@ -137,6 +137,16 @@ TEST(Journal, TornTailIsCutOffAndAppendingGoesOn) {
   EXPECT_THROW(read_journal(path + ".missing"), std::runtime_error);
 }
 
+TEST(Journal, OneLockHolderAtATime) {
+  const std::string path = lock_path((test_dir("lock") / "journal" / "j.bin").string());
+  {
+    std::optional<JournalLock> first = JournalLock::try_acquire(path);
+    ASSERT_TRUE(first.has_value());
+    EXPECT_FALSE(JournalLock::try_acquire(path).has_value());  // flock: per open file, also within a process
+  }
+  EXPECT_TRUE(JournalLock::try_acquire(path).has_value());  // released with its holder
+}
+
 // The in-process lockstep of sim/runner.cpp, with vehicle 2 and the coordinator journalling their
 // inputs; at `crash_tick` both are destroyed with half their telemetry file gone (a kill loses
 // what was buffered) and rebuilt from their journals, then the run goes on.
