@@ -39,6 +39,11 @@ struct ParticipantOptions {
   std::string name = "formsim";  // participant name shown by discovery tools
   std::string config_dir;        // folder with fastdds.xml and cyclonedds.xml; empty: find_config_dir()
   std::string partition;         // DDS partition of every endpoint; empty: the default partition
+  // This process replaces one that crashed (a restart from its journal): Fast DDS avoids the
+  // participant ids whose shared-memory ports a killed process left behind, which its peers may
+  // still write into (measured: a restarted vehicle on the dead one's id then never received the
+  // coordinator's samples).
+  bool replaces_crashed = false;
 };
 
 struct WriterOptions {

@@ -64,6 +64,16 @@ formsim_formation_test(formation_vehicle_lost 120 vehicle-lost)
 # Alone: its 0.7 s loss timeout judges wall-clock silence, and a CPU-heavy neighbour (the docker
 # test) once starved a live vehicle for 0.51 s under the former 0.5 s.
 set_tests_properties(formation_vehicle_lost PROPERTIES RUN_SERIAL TRUE)
+# Faults (docs/LOCKSTEP.md "Faults"): the acceptance command on each vendor setting: the active
+# coordinator and two vehicles SIGKILLed, the standby takes over, the vehicles resume from their
+# journals; three recovered faults, the in-process hash.
+formsim_formation_test(formation_faults_mixed 180 faults mixed)
+formsim_formation_test(formation_faults_cyclonedds 180 faults cyclonedds)
+formsim_formation_test(formation_faults_fastdds 180 faults fastdds)
+# Seeded chaos: six random kills (both coordinators among them), one at a time -> the in-process hash.
+formsim_formation_test(formation_chaos_seeded 240 chaos 1 mixed)
+# The standby and then the primary killed, no restarts: the vehicles stop by themselves, telemetry intact.
+formsim_formation_test(formation_no_coordinator_left 120 no-coordinator-left)
 # A vehicle that never starts: the coordinator fails after its start-up timeout naming it.
 formsim_formation_test(formation_vehicle_missing 90 vehicle-missing)
 # Forged samples of every kind and a duplicate vehicle process: rejected, counted, logged; same hash.

@@ -161,6 +161,7 @@ class CoordinatorProcess {
     m::ParticipantOptions o;
     o.name = std::string(m::kCoordinatorId);
     o.config_dir = c_.dds_config;
+    o.replaces_crashed = resume_.has_value();  // a takeover: the dead coordinator's ports may be left
     return o;
   }
   m::ReaderOptions reader_options() const {

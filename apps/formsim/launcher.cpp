@@ -398,7 +398,8 @@ class Launch {
       return;
     }
     if (!c.vehicle && another_coordinator_running(c)) {
-      note("[launcher] " + c.name + " " + how(c) + " during the run; the other coordinator takes over");
+      note("[launcher] " + c.name + " " + how(c) + " during the run; " +
+           (c.name == active_coordinator_ ? "the standby takes over" : "the active coordinator goes on without a standby"));
       return;
     }
     if (!c.vehicle) {
@@ -765,6 +766,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     p["peak_rss_mib"] = static_cast<double>(c.peak_rss_kib) / 1024.0;
     p["cpu_user_s"] = c.cpu_user_s;
     p["cpu_system_s"] = c.cpu_system_s;
+    p["restarts"] = c.restarts;  // exit status, wall time and peak RSS are those of the last start
     const nlohmann::json st = read_json(out / "stats" / (c.name + ".json"));
     if (st.is_object() && st.contains("readers")) {
       std::uint64_t total = 0;

@@ -135,6 +135,7 @@ class VehicleProcess {
     m::ParticipantOptions o;
     o.name = m::vehicle_participant_id(static_cast<sim::VehicleId>(c_.id)).str();
     o.config_dir = c_.dds_config;
+    o.replaces_crashed = c_.resume;
     return o;
   }
   m::ReaderOptions reader_options() const {
@@ -309,6 +310,12 @@ class VehicleProcess {
   // last journalled tick again; otherwise tick -1, only the beacon of tick 0.
   std::int64_t resume_journal(m::VehicleState& s) {
     const std::string path = sim::vehicle_journal_path(c_.out, me_);
+    const std::string run_id = run_control_->run_id.str();
+    const std::vector<std::uint8_t> run_bytes(run_id.begin(), run_id.end());
+    if (resume_ && sim::decode_identity(resume_->header).extra != run_bytes) {
+      note("the journal " + path + " is of an earlier run: starting afresh");
+      resume_.reset();
+    }
     if (resume_) {
       const auto t0 = Clock::now();
       const sim::VehicleReplay r = sim::replay(node_, *resume_);
@@ -329,6 +336,7 @@ class VehicleProcess {
     who.instance_nonce = presence_.instance_nonce();
     who.scenario_digest = digest_;
     who.participant = my_id_.str();
+    who.extra = run_bytes;  // the run it belongs to
     fs::create_directories(fs::path(path).parent_path());
     journal_.emplace(sim::JournalWriter::create(path, sim::JournalKind::kVehicle, sim::encode(who)));
     formsim::vehicle_process::initial_state(node_.initial_beacon(), s);

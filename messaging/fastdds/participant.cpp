@@ -5,6 +5,7 @@
 
 #include <array>
 #include <memory>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -77,6 +78,14 @@ bool udp_port_free(std::uint32_t port) {
 // id that no participant of this process holds and whose discovery port is free on this host
 // (Cyclone's participant indices use the same ports). The port test alone is not enough inside one
 // process: a participant created a moment ago may not have bound its port yet.
+// Fast DDS names a shared-memory port after its UDP port number (metatraffic unicast port p,
+// user unicast p + 1); a killed process leaves the segments in /dev/shm.
+bool shm_port_left(std::uint32_t port) {
+  std::error_code ec;
+  return std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(port), ec) ||
+         std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(port + 1), ec);
+}
+
 class ParticipantIds {
  public:
   static ParticipantIds& instance() {
@@ -84,7 +93,7 @@ class ParticipantIds {
     return ids;
   }
   // -1: let Fast DDS choose (the XML fixed an id, or every id in range is taken).
-  std::int32_t acquire(const dds::DomainParticipantQos& qos, int domain_id) {
+  std::int32_t acquire(const dds::DomainParticipantQos& qos, int domain_id, bool avoid_stale_shm) {
     if (qos.wire_protocol().participant_id >= 0) {
       return qos.wire_protocol().participant_id;  // set in the XML: respected
     }
@@ -97,8 +106,8 @@ class ParticipantIds {
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::uint32_t id = 0; id < range; ++id) {
       const auto key = std::make_pair(domain_id, static_cast<std::int32_t>(id));
-      if (held_.count(key) == 0 &&
-          udp_port_free(qos.wire_protocol().port.getUnicastPort(static_cast<std::uint32_t>(domain_id), id))) {
+      const std::uint32_t port = qos.wire_protocol().port.getUnicastPort(static_cast<std::uint32_t>(domain_id), id);
+      if (held_.count(key) == 0 && udp_port_free(port) && !(avoid_stale_shm && shm_port_left(port))) {
         held_.insert(key);
         return key.second;
       }
@@ -130,7 +139,7 @@ class FastParticipant final : public ParticipantBackend, public std::enable_shar
                                "'");
     }
     qos.name(options.name);
-    participant_id_ = ParticipantIds::instance().acquire(qos, domain_id);
+    participant_id_ = ParticipantIds::instance().acquire(qos, domain_id, options.replaces_crashed);
     qos.wire_protocol().participant_id = participant_id_;
     participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, nullptr,
                                                 dds::StatusMask::none());
