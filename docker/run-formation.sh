@@ -4,6 +4,8 @@
 # it, and checks that its telemetry is bit-identical to the same scenario run in one process.
 # Usage: docker/run-formation.sh [SCENARIO_NAME] [BUILD_DIR]   (default formation-converse, build)
 #   FORMSIM_DOCKER_OUT  output folder (default out/docker/<scenario>)
+#   FORMSIM_DOCKER_KILL a vehicle service (e.g. vehicle-2) to `docker kill` mid-run: Docker restarts
+#                       it (restart: on-failure), it resumes from its journal; the hash must not change
 # Exit status: 0 identical, 1 the run failed or the hashes differ, 2 bad input.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -31,10 +33,42 @@ cleanup() { "${compose[@]}" down --remove-orphans >/dev/null 2>&1 || true; }
 trap cleanup EXIT
 
 start=$(date +%s.%N)
-if ! "${compose[@]}" up --no-color --abort-on-container-exit --exit-code-from coordinator >"$out/compose.log" 2>&1; then
-  tail -30 "$out/compose.log" >&2
-  echo "run-formation: the containers failed (full log: $out/compose.log)" >&2
-  exit 1
+kill_service=${FORMSIM_DOCKER_KILL:-}
+if [[ -z "$kill_service" ]]; then
+  if ! "${compose[@]}" up --no-color --abort-on-container-exit --exit-code-from coordinator >"$out/compose.log" 2>&1; then
+    tail -30 "$out/compose.log" >&2
+    echo "run-formation: the containers failed (full log: $out/compose.log)" >&2
+    exit 1
+  fi
+else
+  # Detached (--abort-on-container-exit would stop everything at the kill): kill the vehicle once
+  # its journal holds ~1000 ticks, then wait for the coordinator's exit status.
+  [[ "$kill_service" =~ ^vehicle-[0-9]+$ ]] || { echo "run-formation: FORMSIM_DOCKER_KILL=$kill_service: expected vehicle-N" >&2; exit 2; }
+  "${compose[@]}" up --no-color -d >"$out/compose.log" 2>&1 || { cat "$out/compose.log" >&2; exit 1; }
+  journal="$out/journal/$kill_service.bin"
+  for _ in $(seq 1200); do
+    size=$(stat -c %s "$journal" 2>/dev/null || echo 0)
+    ((size > 400000)) && break  # ~1000 ticks of ~420 bytes
+    sleep 0.05
+  done
+  ((size > 400000)) || { echo "run-formation: $kill_service never got ~1000 ticks into the run" >&2; exit 1; }
+  "${compose[@]}" kill -s SIGKILL "$kill_service" >>"$out/compose.log" 2>&1
+  echo "run-formation: docker kill (SIGKILL) of $kill_service after $size journal bytes" >&2
+  coordinator_id=$("${compose[@]}" ps -q coordinator)
+  status=$(timeout 600 docker wait "$coordinator_id")
+  "${compose[@]}" logs --no-color >>"$out/compose.log" 2>&1
+  if [[ "$status" != 0 ]]; then
+    tail -30 "$out/compose.log" >&2
+    echo "run-formation: the coordinator exited $status (full log: $out/compose.log)" >&2
+    exit 1
+  fi
+  grep -q "resumed at tick" "$out/compose.log" || { echo "run-formation: $kill_service did not resume from its journal" >&2; exit 1; }
+  grep -h "resumed at tick" "$out/compose.log" >&2
+  grep -q "decision at tick" "$out/compose.log" && { echo "run-formation: a vehicle was declared lost" >&2; exit 1; }
+  for _ in $(seq 100); do  # the vehicles leave after the coordinator (at most a few seconds)
+    [[ -z "$("${compose[@]}" ps -q --filter status=running 2>/dev/null)" ]] && break
+    sleep 0.1
+  done
 fi
 wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
 # The containers run as root: hand the files back to the caller before summarising on the host.

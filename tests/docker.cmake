@@ -30,6 +30,15 @@ if(FORMSIM_DOCKER_TESTS)
       # Alone: while it imports images and starts containers, formation runs beside it on the host
       # have seen their DDS traffic stall for 0.5-2 s (false losses in two real-time tests).
       RUN_SERIAL TRUE)
+    # docker kill of a vehicle container mid-run: Docker restarts it (restart: on-failure), it resumes
+    # from its journal on the /out volume; same hash as in one process (docs/LOCKSTEP.md "Faults").
+    add_test(NAME docker_formation_vehicle_killed_restarts_same_hash
+             COMMAND ${PROJECT_SOURCE_DIR}/docker/run-formation.sh formation-converse ${PROJECT_BINARY_DIR}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_property(TEST docker_formation_vehicle_killed_restarts_same_hash PROPERTY
+      ENVIRONMENT "FORMSIM_DOCKER_OUT=${PROJECT_BINARY_DIR}/tests/docker-kill-out;FORMSIM_DOCKER_KILL=vehicle-2")
+    set_tests_properties(docker_formation_vehicle_killed_restarts_same_hash PROPERTIES
+      LABELS "docker;multiprocess" TIMEOUT 1200 RESOURCE_LOCK docker RUN_SERIAL TRUE)
     # The .deb (cpack -G DEB) installs on a clean Debian 12 container and runs the formation there.
     add_test(NAME docker_deb_installs_and_runs_on_clean_debian
              COMMAND bash -c "cd '${PROJECT_BINARY_DIR}' && '${CMAKE_CPACK_COMMAND}' -G DEB >cpack.log 2>&1 || { cat cpack.log; exit 1; }; '${PROJECT_SOURCE_DIR}/docker/test-deb.sh' '${PROJECT_BINARY_DIR}'"
