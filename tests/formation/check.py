@@ -198,7 +198,8 @@ def faults(out, expected):
 
 
 def rows_intact(out, min_ticks):
-    """Every telemetry file: whole lines only, each row as wide as the header, ticks 0, 1, 2, ..."""
+    """Every telemetry file: whole lines only, each row as wide as the header, ticks 0, 1, 2, ...;
+    the vehicles' files reach at least min_ticks rows."""
     tel = os.path.join(out, "telemetry")
     for name in sorted(os.listdir(tel)):
         if not name.endswith(".csv") or name == "formation.csv":
@@ -215,7 +216,9 @@ def rows_intact(out, min_ticks):
         if ticks != list(range(len(ticks))):
             fail(f"{name}: ticks are not 0, 1, 2, ... (a row lost or duplicated)")
         print(f"  {name}: {len(ticks)} whole rows, ticks 0..{len(ticks) - 1}")
-        if len(ticks) < int(min_ticks):
+        # The vehicles outlive the coordinator and close their files; a SIGKILLed coordinator loses
+        # the rows still in its buffer (they are in its journal, which a standby would replay).
+        if name.startswith("vehicle-") and len(ticks) < int(min_ticks):
             fail(f"{name}: only {len(ticks)} rows, expected at least {min_ticks}")
 
 
