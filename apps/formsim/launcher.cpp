@@ -179,7 +179,8 @@ struct KillPlan {
 
 KillPlan parse_kill(const std::string& spec, const std::vector<std::string>& vehicles, std::int64_t ticks, bool standby) {
   const std::size_t at = spec.rfind('@');
-  const std::string usage = "--kill " + spec + ": expected PROCESS@TICK with PROCESS coordinator, standby or one of " +
+  const std::string usage = "--kill " + spec + ": expected PROCESS@TICK with PROCESS coordinator, " +
+                            (standby ? "standby" : "standby (with --standby-coordinator)") + " or one of " +
                             [&] {
                               std::string v;
                               for (const std::string& n : vehicles) v += (v.empty() ? "" : ", ") + n;
@@ -662,6 +663,10 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
 
 nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scenario_path, long long seed_override,
                                const std::string& out_dir, const LauncherOptions& o, bool show_progress) {
+  std::vector<std::string> vehicle_names;
+  for (const sim::VehicleSpec& v : sc.vehicles) vehicle_names.push_back("vehicle-" + std::to_string(v.id));
+  std::vector<KillPlan> kills;
+  for (const std::string& k : o.kills) kills.push_back(parse_kill(k, vehicle_names, sc.ticks(), o.standby_coordinator));
   const std::string vehicle_exe = find_executable(o.vehicle_exe, "formsim-vehicle", "--vehicle-exe");
   const std::string coordinator_exe = find_executable(o.coordinator_exe, "formsim-coordinator", "--coordinator-exe");
   if (sc.vehicles.size() > 32)
@@ -684,10 +689,6 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
   const double coordinator_timeout_s = std::max(2.0, 4.0 * o.loss_timeout_s);
-  std::vector<std::string> vehicle_names;
-  for (const sim::VehicleSpec& v : sc.vehicles) vehicle_names.push_back("vehicle-" + std::to_string(v.id));
-  std::vector<KillPlan> kills;
-  for (const std::string& k : o.kills) kills.push_back(parse_kill(k, vehicle_names, sc.ticks(), o.standby_coordinator));
   std::vector<Child> children;
   for (int standby = 0; standby <= (o.standby_coordinator ? 1 : 0); ++standby) {
     Child c;

@@ -173,6 +173,9 @@ void run(RunOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) throw std::runtime_error(o.out + ": cannot create the output directory (" + ec.message() + ")");
 
+  if (o.inprocess && (!o.launcher.kills.empty() || o.launcher.restart_on_crash || o.launcher.standby_coordinator))
+    throw std::invalid_argument("--kill, --restart-on-crash and --standby-coordinator act on the processes of a distributed run: "
+                                "drop --inprocess");
   if (!o.inprocess) {  // one process per vehicle plus the coordinator, over DDS
     if (o.monte_carlo > 0) throw std::invalid_argument("--monte-carlo: needs --inprocess");
     o.launcher.max_telemetry_gb = o.max_telemetry_gb;

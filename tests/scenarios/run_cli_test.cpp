@@ -211,6 +211,24 @@ TEST(RunCli, MissingOptionsAreBadInput) {
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
 }
 
+// GIVEN --kill specs that name no process of the scenario, no tick of the run, or are not
+// PROCESS@TICK WHEN formsim run THEN exit 2 with one line naming --kill, before any process starts;
+// and fault options with --inprocess are refused (nothing to kill in one process).
+TEST(RunCli, KillSpecsAreCheckedBeforeAnythingStarts) {
+  const fs::path out = work_dir() / "kill";
+  for (const char* bad : {"foo@1", "vehicle-9@10", "coordinator@4000", "coordinator@", "@5", "vehicle-2@-1", "vehicle-2@1x",
+                          "standby@5", "vehicle-2"}) {
+    const Result r = run({"run", scenario("formation-converse"), "--no-plots", "--out", out.string(), "--kill", bad});
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--kill " + std::string(bad)), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out / "logs" / "coordinator.log")) << bad << ": a process was started";
+  }
+  const Result r = run({"run", scenario("formation-converse"), "--inprocess", "--no-plots", "--out", out.string(), "--kill", "vehicle-1@5"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--inprocess"), std::string::npos) << r.err;
+}
+
 // GIVEN a seed CLI11 alone would read with strtoll base 0 (0x10 -> 16, 010 -> 8) or clamp
 // (99999999999999999999 -> INT64_MAX) WHEN given to formsim run THEN decimal only: 010 is 10, the
 // others are bad input naming --seed.
