@@ -46,13 +46,14 @@ else
   [[ "$kill_service" =~ ^vehicle-[0-9]+$ ]] || { echo "run-formation: FORMSIM_DOCKER_KILL=$kill_service: expected vehicle-N" >&2; exit 2; }
   "${compose[@]}" up --no-color -d >"$out/compose.log" 2>&1 || { cat "$out/compose.log" >&2; exit 1; }
   journal="$out/journal/$kill_service.bin"
+  victim=$("${compose[@]}" ps -q "$kill_service")  # looked up now: the compose CLI takes ~1 s, docker kill does not
   for _ in $(seq 1200); do
     size=$(stat -c %s "$journal" 2>/dev/null || echo 0)
     ((size > 400000)) && break  # ~1000 ticks of ~420 bytes
-    sleep 0.05
+    sleep 0.01
   done
   ((size > 400000)) || { echo "run-formation: $kill_service never got ~1000 ticks into the run" >&2; exit 1; }
-  "${compose[@]}" kill -s SIGKILL "$kill_service" >>"$out/compose.log" 2>&1
+  docker kill -s KILL "$victim" >/dev/null
   echo "run-formation: docker kill (SIGKILL) of $kill_service after $size journal bytes" >&2
   coordinator_id=$("${compose[@]}" ps -q coordinator)
   status=$(timeout 600 docker wait "$coordinator_id")
