@@ -1,3 +1,10 @@
+# DDS Security files (security.hpp, pki.hpp): OpenSSL only, no DDS, so `formsim pki init` and the
+# launcher's early checks can use it without joining a domain.
+add_library(formsim_security STATIC security.cpp pki.cpp)
+target_include_directories(formsim_security PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(formsim_security PRIVATE OpenSSL::Crypto)
+formsim_warnings(formsim_security)
+
 # Layer 4b: the vendor-neutral messaging layer (formsim::messaging) with its two back ends, both linked
 # into every executable and chosen at run time (Participant::create(Vendor, ...)).
 # Public headers: types.hpp, topics.hpp, validation.hpp, participant.hpp, presence.hpp, lockstep.hpp,
@@ -20,7 +27,14 @@ add_library(formsim_messaging STATIC
   cyclonedds/participant.cpp)
 add_library(formsim::messaging ALIAS formsim_messaging)
 target_include_directories(formsim_messaging PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(formsim_messaging PRIVATE formsim_idl_fastdds formsim_idl_cyclonedds)
+target_link_libraries(formsim_messaging PUBLIC formsim_security PRIVATE formsim_idl_fastdds formsim_idl_cyclonedds)
+# Cyclone's DDS Security plugins: Debian installs them outside the loader's path, so the back end
+# loads them by their full path (messaging/cyclonedds/security.cpp).
+find_path(FORMSIM_CYCLONE_SECURITY_DIR NAMES libdds_security_auth.so
+          PATH_SUFFIXES libddsc0debian lib/x86_64-linux-gnu/libddsc0debian lib)
+if(FORMSIM_CYCLONE_SECURITY_DIR)
+  target_compile_definitions(formsim_messaging PRIVATE FORMSIM_CYCLONE_SECURITY_DIR="${FORMSIM_CYCLONE_SECURITY_DIR}")
+endif()
 formsim_warnings(formsim_messaging)
 
 # The DDS configuration files (config/) are copied into the build tree at configure time (and again

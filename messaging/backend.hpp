@@ -3,6 +3,7 @@
 // messaging/cyclonedds/). Users include messaging/participant.hpp; only back ends implement these.
 // No vendor header here.
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -106,8 +107,10 @@ class ReaderBackend {
   ReaderBackend& operator=(const ReaderBackend&) = delete;
   virtual ~ReaderBackend() = default;
 
-  // sample points to the neutral type of the reader's topic.
-  virtual Next take_next(void* sample, RejectReason& reason) = 0;
+  // sample points to the neutral type of the reader's topic. If writer is not null, it receives the
+  // first 6 bytes of the GUID (prefix) of the sample's writer: its authenticated identity in a secure
+  // participant (messaging/security.hpp).
+  virtual Next take_next(void* sample, RejectReason& reason, std::array<std::uint8_t, 6>* writer) = 0;
   // True if a sample is waiting (cheap: no copy).
   virtual bool has_data() = 0;
   virtual int matched_count() = 0;
@@ -125,6 +128,8 @@ class ParticipantBackend {
   virtual std::unique_ptr<WriterBackend> create_writer(TopicKind kind, const QosProfile& qos) = 0;
   virtual std::unique_ptr<ReaderBackend> create_reader(TopicKind kind, const QosProfile& qos,
                                                        SignalSlot& slot) = 0;
+  // True if the participant runs with DDS Security (ParticipantOptions::security).
+  virtual bool secure() const noexcept = 0;
 };
 
 // Factories of the two back ends; config_file is the vendor's XML file (resolved by the caller).

@@ -1,10 +1,14 @@
 #include "messaging/lockstep.hpp"
 
+#include "messaging/security.hpp"
+
 #include <csignal>
 #include <cstring>
 #include <limits>
 
 namespace formsim::messaging {
+
+static_assert(kCoordinatorIdentity == kCoordinatorId, "the coordinator's DDS Security identity is its participant id");
 
 Id vehicle_participant_id(std::uint32_t vehicle) { return Id("vehicle-" + std::to_string(vehicle)); }
 

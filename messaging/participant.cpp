@@ -65,7 +65,11 @@ const QosProfile& resolve_qos(std::string_view name, TopicKind kind) {
 }
 
 ReaderCore::ReaderCore(ParticipantBackend& participant, TopicKind kind, const QosProfile& qos, ReaderFilter filter)
-    : kind_(kind), qos_(qos), filter_(std::move(filter)), backend_(participant.create_reader(kind, qos, slot_)) {}
+    : kind_(kind),
+      secure_(participant.secure()),
+      qos_(qos),
+      filter_(std::move(filter)),
+      backend_(participant.create_reader(kind, qos, slot_)) {}
 
 ReaderCore::~ReaderCore() {
   if (waitset_ != nullptr) {
@@ -76,7 +80,7 @@ ReaderCore::~ReaderCore() {
 bool ReaderCore::next(void* sample) {
   for (;;) {
     RejectReason reason = RejectReason::kNone;
-    switch (backend_->take_next(sample, reason)) {
+    switch (backend_->take_next(sample, reason, secure_ ? &writer_ : nullptr)) {
       case Next::kEmpty: return false;
       case Next::kSample: return true;
       case Next::kInvalid: reject(reason, nullptr); break;

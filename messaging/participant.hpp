@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "messaging/backend.hpp"
+#include "messaging/security.hpp"
 #include "messaging/topics.hpp"
 #include "messaging/types.hpp"
 #include "messaging/validation.hpp"
@@ -39,6 +40,9 @@ struct ParticipantOptions {
   std::string name = "formsim";  // participant name shown by discovery tools
   std::string config_dir;        // folder with fastdds.xml and cyclonedds.xml; empty: find_config_dir()
   std::string partition;         // DDS partition of every endpoint; empty: the default partition
+  // DDS Security (docs/SECURITY.md): authenticate with these files, encrypt, and accept a sample only
+  // from a writer authenticated as its header.source_id. Unset: a plain participant.
+  std::optional<SecurityFiles> security;
 };
 
 struct WriterOptions {
@@ -63,6 +67,7 @@ const QosProfile& resolve_qos(std::string_view name, TopicKind kind);
 class ReaderCore {
  public:
   ReaderCore(ParticipantBackend& participant, TopicKind kind, const QosProfile& qos, ReaderFilter filter);
+  // (a secure participant's readers check the writer of each sample: check())
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
@@ -70,6 +75,12 @@ class ReaderCore {
   // Next converted sample into *sample; conversion failures are counted and skipped. False if none left.
   bool next(void* sample);
   void accept() noexcept { ++stats_.accepted; }
+  // `reason` of the validation, or kForgedSource if the reader is secure and the writer of the sample
+  // last returned by next() is not authenticated as header.source_id.
+  RejectReason check(RejectReason reason, const SampleHeader& header) const {
+    if (reason != RejectReason::kNone || !secure_) return reason;
+    return writer_may_speak_as(writer_, header.source_id.view()) ? RejectReason::kNone : RejectReason::kForgedSource;
+  }
   // Counts a rejection and logs the first one per reason, then a summary at most every 10 s.
   void reject(RejectReason reason, const SampleHeader* header);  // header: nullptr if unknown
 
@@ -109,6 +120,8 @@ class ReaderCore {
   };
 
   TopicKind kind_;
+  bool secure_;
+  GuidHead writer_{};  // of the sample last returned by next() (secure readers only)
   const QosProfile& qos_;
   ReaderFilter filter_;
   ReaderStats stats_;
@@ -197,7 +210,7 @@ class Reader {
     std::size_t n = 0;
     T sample;
     while (n < max && core_->next(&sample)) {
-      const RejectReason reason = validate(sample, core_->filter());
+      const RejectReason reason = core_->check(validate(sample, core_->filter()), sample.header);
       if (reason == RejectReason::kNone) {
         core_->accept();
         out.push_back(sample);
@@ -212,7 +225,7 @@ class Reader {
   std::optional<T> take_one() {
     T sample;
     while (core_->next(&sample)) {
-      const RejectReason reason = validate(sample, core_->filter());
+      const RejectReason reason = core_->check(validate(sample, core_->filter()), sample.header);
       if (reason == RejectReason::kNone) {
         core_->accept();
         return sample;

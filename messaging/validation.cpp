@@ -143,6 +143,7 @@ std::string_view to_string(RejectReason r) noexcept {
     case RejectReason::kDuplicateId: return "duplicate_id";
     case RejectReason::kTickInPast: return "tick_in_past";
     case RejectReason::kTickTooFarAhead: return "tick_too_far_ahead";
+    case RejectReason::kForgedSource: return "forged_source";
   }
   return "invalid";
 }

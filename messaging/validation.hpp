@@ -23,8 +23,10 @@ enum class RejectReason : std::uint8_t {
                           // second process claims that id (ReaderFilter::instances)
   kTickInPast,            // header.tick below the reader's tick window (ReaderFilter::min_tick)
   kTickTooFarAhead,       // header.tick above the reader's tick window (ReaderFilter::max_tick)
+  kForgedSource,          // secure run: the authenticated writer may not speak as header.source_id
+                          // (messaging/security.hpp, writer_may_speak_as)
 };
-inline constexpr std::size_t kRejectReasonCount = 9;
+inline constexpr std::size_t kRejectReasonCount = 10;
 
 std::string_view to_string(RejectReason r) noexcept;
 

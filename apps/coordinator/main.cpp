@@ -148,6 +148,7 @@ class CoordinatorProcess {
     m::ParticipantOptions o;
     o.name = std::string(m::kCoordinatorId);
     o.config_dir = c_.dds_config;
+    o.security = c_.security_files;
     return o;
   }
   m::ReaderOptions reader_options() const {
@@ -628,7 +629,9 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = formsim::process::parse_command_line(app, argc, argv, program)) return *code;
   m::install_stop_signals();
   const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
-  if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
+  if (!sc || !formsim::process::load_security(c, std::string(m::kCoordinatorId), program) ||
+      !formsim::process::create_output_dirs(c, program))
+    return kExitBadInput;
   try {
     CoordinatorProcess p(c, *sc);
     return p.run();

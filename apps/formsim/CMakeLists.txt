@@ -5,9 +5,10 @@ add_executable(formsim
   env_command.cpp
   run_command.cpp
   summarize_command.cpp
+  pki_command.cpp
   launcher.cpp)
 target_include_directories(formsim PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(formsim PRIVATE formsim::environment formsim::sim formsim_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(formsim PRIVATE formsim::environment formsim::sim formsim_security formsim_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
 formsim_warnings(formsim)
 # `formsim run` plots with scripts/plot_run.py: the build puts it next to the executable, with the
 # interpreter CMake found (Debian's python3, which has matplotlib) in plot_run.python; the program

@@ -1,6 +1,8 @@
 // `formsim run` without --inprocess: see launcher.hpp.
 #include "apps/formsim/launcher.hpp"
 
+#include "messaging/security.hpp"
+
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -428,6 +430,16 @@ std::string vendor_of(const LauncherOptions& o, bool coordinator, std::size_t ve
   return vehicle_index % 2 == 0 ? "cyclonedds" : "fastdds";
 }
 
+// Every process's identity must be usable before anything starts: "<file>: <reason>", exit 2.
+void check_identities(const sim::Scenario& sc, const std::string& dir) {
+  try {
+    messaging::load_security_files(dir, "coordinator");
+    for (const auto& v : sc.vehicles) messaging::load_security_files(dir, "vehicle-" + std::to_string(v.id));
+  } catch (const messaging::SecurityError& e) {
+    throw std::invalid_argument(std::string("--security: ") + e.what());
+  }
+}
+
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) return nullptr;
@@ -451,6 +463,10 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->transform(cli::decimal_range(0, 232))
       ->group(group);
   run.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml for every process (config/README.md)")
+      ->check(CLI::ExistingDirectory)
+      ->group(group);
+  run.add_option("--security", o.security, "DDS Security: PKI folder of `formsim pki init`; every process authenticates with "
+                                           "its own identity there and the traffic is encrypted (docs/SECURITY.md)")
       ->check(CLI::ExistingDirectory)
       ->group(group);
   run.add_option("--order", o.order, "Start order of the processes (the telemetry does not depend on it)")
@@ -486,6 +502,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   if (sc.vehicles.size() > 32)
     throw std::invalid_argument(scenario_path + ": " + std::to_string(sc.vehicles.size()) +
                                 " vehicles; a distributed run takes at most 32 (use --inprocess)");
+  if (!o.security.empty()) check_identities(sc, o.security);
   const DomainLock domain(o.domain);
   const fs::path out(out_dir);
   std::error_code ec;
@@ -500,6 +517,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
                        "--startup-timeout", exact(o.startup_timeout_s), "--heartbeat-period",
                        exact(o.heartbeat_period_s), "--max-telemetry-gb", exact(o.max_telemetry_gb)});
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
+    if (!o.security.empty()) a.insert(a.end(), {"--security", o.security});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
   std::vector<Child> children;
@@ -589,6 +607,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (co.contains("realtime")) d["realtime_jitter"] = co["realtime"];
   }
   s["distributed"] = d;
+  s["security"] = !o.security.empty();
   sim::write_summary(out_dir, s);
   return s;
 }

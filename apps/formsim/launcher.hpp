@@ -31,6 +31,7 @@ struct LauncherOptions {
   std::string dds = "cyclonedds";  // fastdds | cyclonedds | mixed (coordinator fastdds, vehicles alternate)
   int domain = -1;                 // -1: the first free one of 10..59 (locked for the run)
   std::string dds_config;          // passed to every child (--dds-config)
+  std::string security;            // PKI folder passed to every child (--security); empty: plain DDS
   std::string vehicle_exe;         // default: formsim-vehicle next to this executable
   std::string coordinator_exe;     // default: formsim-coordinator next to this executable
   std::string order = "coordinator-first";  // coordinator-first | vehicles-first | reverse | random

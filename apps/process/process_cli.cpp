@@ -28,6 +28,9 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
   app.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml (default: config/ found next to "
                                                "the executable, or $FORMSIM_DDS_CONFIG; config/README.md)")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--security", o.security, "DDS Security: PKI folder made by `formsim pki init` (docs/SECURITY.md); "
+                                           "the process authenticates with its own identity there")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--out", o.out, "Output folder: " + outputs_help + " (default out/<scenario name>)");
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
       ->transform(cli::decimal_range(0, INT64_MAX));
@@ -36,6 +39,17 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
   app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
                  "Refuse a run whose telemetry (all processes) could exceed this many GB (an upper bound)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+}
+
+bool load_security(ProcessOptions& o, const std::string& identity, const std::string& program) {
+  if (o.security.empty()) return true;
+  try {
+    o.security_files = messaging::load_security_files(o.security, identity);
+  } catch (const messaging::SecurityError& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return false;
+  }
+  return true;
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {

@@ -51,11 +51,17 @@ struct ProcessOptions {
   long long seed = -1;
   double heartbeat_period_s = 0.1;
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
+  std::string security;                                 // --security DIR (a PKI folder); empty: plain DDS
+  std::optional<messaging::SecurityFiles> security_files;  // loaded by load_security
 };
 
-// Adds --version, --config, --scenario, --dds, --domain, --dds-config, --out (outputs_help says what
-// the process writes there), --seed, --heartbeat-period and --max-telemetry-gb to `app`.
+// Adds --version, --config, --scenario, --dds, --domain, --dds-config, --security, --out (outputs_help
+// says what the process writes there), --seed, --heartbeat-period and --max-telemetry-gb to `app`.
 void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& program, const std::string& outputs_help);
+
+// With --security: loads and checks the files of `identity` (messaging/security.hpp) into
+// o.security_files. False after printing "<program>: <file>: <reason>" (the caller exits kExitBadInput).
+bool load_security(ProcessOptions& o, const std::string& identity, const std::string& program);
 
 // Parses the command line. Returns the exit code when parsing ends the command: 0 after --help or
 // --version, kExitBadInput (message on stderr naming the option) on bad input; nullopt to go on.

@@ -131,6 +131,7 @@ class VehicleProcess {
     m::ParticipantOptions o;
     o.name = m::vehicle_participant_id(static_cast<sim::VehicleId>(c_.id)).str();
     o.config_dir = c_.dds_config;
+    o.security = c_.security_files;
     return o;
   }
   m::ReaderOptions reader_options() const {
@@ -458,7 +459,9 @@ int main(int argc, char** argv) {
               << formsim::process::vehicle_list(*sc) << ")\n";
     return kExitBadInput;
   }
-  if (!formsim::process::create_output_dirs(c, program)) return kExitBadInput;
+  if (!formsim::process::load_security(c, m::vehicle_participant_id(static_cast<sim::VehicleId>(c.id)).str(), program) ||
+      !formsim::process::create_output_dirs(c, program))
+    return kExitBadInput;
   try {
     VehicleProcess p(c, *sc);
     return p.run();

@@ -1,4 +1,5 @@
 // Cyclone DDS back end: domain, participant, typed writers and readers (messaging/backend.hpp).
+#include <algorithm>
 #include <array>
 #include <map>
 #include <memory>
@@ -82,10 +83,11 @@ class CycloneParticipant final : public ParticipantBackend,
                                  public std::enable_shared_from_this<CycloneParticipant> {
  public:
   CycloneParticipant(int domain_id, const ParticipantOptions& options, const std::string& config_file)
-      : domain_id_(domain_id) {
+      : domain_id_(domain_id), secure_(options.security.has_value()) {
     DomainRegistry::instance().acquire(domain_id, config_file);
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id),
-                                          cyclonedds::participant_qos(options.name).get(), nullptr);
+    const cyclonedds::QosPtr qos = secure_ ? cyclonedds::participant_qos(options.name, *options.security)
+                                           : cyclonedds::participant_qos(options.name);
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), qos.get(), nullptr);
     if (participant_ < 0) {
       const dds_return_t rc = participant_;
       DomainRegistry::instance().release(domain_id);
@@ -105,6 +107,7 @@ class CycloneParticipant final : public ParticipantBackend,
   std::unique_ptr<WriterBackend> create_writer(TopicKind kind, const QosProfile& qos) override;
   std::unique_ptr<ReaderBackend> create_reader(TopicKind kind, const QosProfile& qos, SignalSlot& slot) override;
 
+  bool secure() const noexcept override { return secure_; }
   dds_entity_t publisher() const noexcept { return publisher_; }
   dds_entity_t subscriber() const noexcept { return subscriber_; }
 
@@ -135,6 +138,7 @@ class CycloneParticipant final : public ParticipantBackend,
   }
 
   int domain_id_;
+  bool secure_;
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;
@@ -222,7 +226,7 @@ class CycloneReader final : public ReaderBackend {
     }
   }
 
-  Next take_next(void* sample, RejectReason& reason) override {
+  Next take_next(void* sample, RejectReason& reason, GuidHead* writer) override {
     for (;;) {
       if (next_ == count_) {
         // Samples are taken in batches into buffers owned here; sequences inside them are allocated
@@ -239,6 +243,7 @@ class CycloneReader final : public ReaderBackend {
       if (!infos_[i].valid_data) {
         continue;  // instance state change (disposed, no writers): no sample
       }
+      if (writer != nullptr) *writer = writer_of(infos_[i].publication_handle);
       reason = cyclonedds::from_cyclone(samples_[i], *static_cast<T*>(sample));
       return reason == RejectReason::kNone ? Next::kSample : Next::kInvalid;
     }
@@ -253,9 +258,32 @@ class CycloneReader final : public ReaderBackend {
  private:
   static constexpr std::size_t kBatch = 16;
 
+  // The participant GUID head of a writer, learnt when it matched (a sample can be taken after its
+  // writer left, when Cyclone no longer has the writer's data). Zero if unknown: no identity.
+  GuidHead writer_of(dds_instance_handle_t handle) {
+    std::lock_guard<std::mutex> lock(writers_mutex_);
+    auto it = writers_.find(handle);
+    if (it == writers_.end()) it = writers_.emplace(handle, lookup_writer(handle)).first;
+    return it->second;
+  }
+  GuidHead lookup_writer(dds_instance_handle_t handle) const {
+    GuidHead head{};
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, handle)) {
+      std::copy_n(ep->participant_key.v, head.size(), head.begin());
+      dds_builtintopic_free_endpoint(ep);
+    }
+    return head;
+  }
+
   static void on_data(dds_entity_t, void* self) { static_cast<CycloneReader*>(self)->slot_.notify(); }
-  static void on_matched(dds_entity_t, const dds_subscription_matched_status_t, void* self) {
-    static_cast<CycloneReader*>(self)->slot_.notify();
+  static void on_matched(dds_entity_t, const dds_subscription_matched_status_t status, void* self) {
+    auto* r = static_cast<CycloneReader*>(self);
+    if (r->participant_->secure() && status.current_count_change > 0 && r->reader_ > 0) {
+      const GuidHead head = r->lookup_writer(status.last_publication_handle);
+      std::lock_guard<std::mutex> lock(r->writers_mutex_);
+      r->writers_[status.last_publication_handle] = head;
+    }
+    r->slot_.notify();
   }
   static void on_incompatible(dds_entity_t, const dds_requested_incompatible_qos_status_t status, void*) {
     log_line("formsim-messaging: Cyclone DDS reader on " + std::string(TopicTraits<T>::kTopicName) +
@@ -283,6 +311,8 @@ class CycloneReader final : public ReaderBackend {
   std::array<dds_sample_info_t, kBatch> infos_{};
   std::size_t next_ = 0;
   std::size_t count_ = 0;
+  std::mutex writers_mutex_;
+  std::map<dds_instance_handle_t, GuidHead> writers_;  // secure participants only
 };
 
 std::unique_ptr<WriterBackend> CycloneParticipant::create_writer(TopicKind kind, const QosProfile& qos) {

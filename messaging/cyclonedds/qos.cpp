@@ -56,6 +56,36 @@ QosPtr participant_qos(const std::string& name) {
   return q;
 }
 
+QosPtr participant_qos(const std::string& name, const SecurityFiles& files) {
+  QosPtr q = participant_qos(name);
+  // The plugins by full path: Debian keeps them outside the loader's search path (messaging/CMakeLists.txt).
+#ifdef FORMSIM_CYCLONE_SECURITY_DIR
+  const std::string dir = std::string(FORMSIM_CYCLONE_SECURITY_DIR) + "/";
+#else
+  const std::string dir;
+#endif
+  const auto file_uri = [](const std::string& path) { return "file:" + path; };
+  const std::pair<const char*, std::string> props[] = {
+      {"dds.sec.auth.library.path", dir + "libdds_security_auth.so"},
+      {"dds.sec.auth.library.init", "init_authentication"},
+      {"dds.sec.auth.library.finalize", "finalize_authentication"},
+      {"dds.sec.crypto.library.path", dir + "libdds_security_crypto.so"},
+      {"dds.sec.crypto.library.init", "init_crypto"},
+      {"dds.sec.crypto.library.finalize", "finalize_crypto"},
+      {"dds.sec.access.library.path", dir + "libdds_security_ac.so"},
+      {"dds.sec.access.library.init", "init_access_control"},
+      {"dds.sec.access.library.finalize", "finalize_access_control"},
+      {"dds.sec.auth.identity_ca", file_uri(files.identity_ca)},
+      {"dds.sec.auth.identity_certificate", file_uri(files.identity_certificate)},
+      {"dds.sec.auth.private_key", file_uri(files.private_key)},
+      {"dds.sec.access.permissions_ca", file_uri(files.permissions_ca)},
+      {"dds.sec.access.governance", file_uri(files.governance)},
+      {"dds.sec.access.permissions", file_uri(files.permissions)},
+  };
+  for (const auto& [key, value] : props) dds_qset_prop(q.get(), key, value.c_str());
+  return q;
+}
+
 QosPtr topic_qos(const QosProfile& p) {
   QosPtr q = make();
   set_common(q.get(), p);

@@ -7,6 +7,7 @@
 
 #include <dds/dds.h>
 
+#include "messaging/security.hpp"
 #include "messaging/topics.hpp"
 
 namespace formsim::messaging::cyclonedds {
@@ -19,6 +20,8 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 dds_duration_t to_duration(std::int64_t ns) noexcept;
 
 QosPtr participant_qos(const std::string& name);
+// With the DDS Security properties of `files` (plugins, identity, access control).
+QosPtr participant_qos(const std::string& name, const SecurityFiles& files);
 QosPtr topic_qos(const QosProfile& p);
 QosPtr writer_qos(const QosProfile& p);
 QosPtr reader_qos(const QosProfile& p);

@@ -3,6 +3,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <mutex>
@@ -122,7 +123,9 @@ std::string policy_name(dds::QosPolicyId_t id) {
 class FastParticipant final : public ParticipantBackend, public std::enable_shared_from_this<FastParticipant> {
  public:
   FastParticipant(int domain_id, const ParticipantOptions& options, const std::string& config_file)
-      : factory_(dds::DomainParticipantFactory::get_shared_instance()), domain_id_(domain_id) {
+      : factory_(dds::DomainParticipantFactory::get_shared_instance()),
+        domain_id_(domain_id),
+        secure_(options.security.has_value()) {
     load_profiles_once(config_file);
     dds::DomainParticipantQos qos;
     if (factory_->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK) {
@@ -130,6 +133,7 @@ class FastParticipant final : public ParticipantBackend, public std::enable_shar
                                "'");
     }
     qos.name(options.name);
+    if (options.security) fastdds::add_security_properties(qos, *options.security);
     participant_id_ = ParticipantIds::instance().acquire(qos, domain_id);
     qos.wire_protocol().participant_id = participant_id_;
     participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, nullptr,
@@ -154,6 +158,7 @@ class FastParticipant final : public ParticipantBackend, public std::enable_shar
   std::unique_ptr<WriterBackend> create_writer(TopicKind kind, const QosProfile& qos) override;
   std::unique_ptr<ReaderBackend> create_reader(TopicKind kind, const QosProfile& qos, SignalSlot& slot) override;
 
+  bool secure() const noexcept override { return secure_; }
   dds::Publisher* publisher() const noexcept { return publisher_; }
   dds::Subscriber* subscriber() const noexcept { return subscriber_; }
 
@@ -189,6 +194,7 @@ class FastParticipant final : public ParticipantBackend, public std::enable_shar
 
   std::shared_ptr<dds::DomainParticipantFactory> factory_;  // outlives the participant
   int domain_id_;
+  bool secure_;
   std::int32_t participant_id_ = -1;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -258,11 +264,15 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
   }
   ~FastReader() override { participant_->subscriber()->delete_datareader(reader_); }
 
-  Next take_next(void* sample, RejectReason& reason) override {
+  Next take_next(void* sample, RejectReason& reason, GuidHead* writer) override {
     dds::SampleInfo info;
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) {
         continue;  // instance state change (disposed, no writers): no sample
+      }
+      if (writer != nullptr) {
+        const auto& prefix = info.sample_identity.writer_guid().guidPrefix.value;
+        std::copy_n(prefix, writer->size(), writer->begin());
       }
       reason = fastdds::from_fastdds(scratch_, *static_cast<T*>(sample));
       return reason == RejectReason::kNone ? Next::kSample : Next::kInvalid;

@@ -120,4 +120,20 @@ Qos group_qos(const std::string& partition) {
 dds::PublisherQos publisher_qos(const std::string& partition) { return group_qos<dds::PublisherQos>(partition); }
 dds::SubscriberQos subscriber_qos(const std::string& partition) { return group_qos<dds::SubscriberQos>(partition); }
 
+void add_security_properties(dds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  const auto uri = [](const std::string& path) { return "file://" + path; };  // Fast DDS wants file:///abs
+  const std::pair<const char*, std::string> props[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.identity_certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(files.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(files.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(files.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [key, value] : props) qos.properties().properties().emplace_back(key, value);
+}
+
 }  // namespace formsim::messaging::fastdds

@@ -10,6 +10,9 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include "messaging/security.hpp"
 #include "messaging/topics.hpp"
 
 namespace formsim::messaging::fastdds {
@@ -22,5 +25,7 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(const QosProfile& p);
 // Presentation INSTANCE / not coherent / not ordered; partition = {partition} or the default one.
 eprosima::fastdds::dds::PublisherQos publisher_qos(const std::string& partition);
 eprosima::fastdds::dds::SubscriberQos subscriber_qos(const std::string& partition);
+// The DDS Security properties of `files` (builtin PKI-DH, Access-Permissions, AES-GCM-GMAC).
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityFiles& files);
 
 }  // namespace formsim::messaging::fastdds
