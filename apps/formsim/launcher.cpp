@@ -424,8 +424,23 @@ class Launch {
   std::string failure_;
 };
 
-std::string vendor_of(const LauncherOptions& o, bool coordinator, std::size_t vehicle_index) {
+// Secure mixed placement (docs/SECURITY.md): a Cyclone 0.10.2 <-> Fast DDS 2.9.1 pair authenticates
+// only when the Cyclone side starts the handshake, i.e. has the smaller GUID. The GUID begins with
+// the hash of the identity's subject (messaging::identity_guid_head), so the identities are sorted by
+// it and the lower half runs Cyclone, the upper half Fast DDS: every cross-vendor pair works.
+std::string secure_mixed_vendor(const sim::Scenario& sc, const std::string& identity) {
+  std::vector<messaging::GuidHead> heads{messaging::identity_guid_head("coordinator")};
+  for (const auto& v : sc.vehicles) heads.push_back(messaging::identity_guid_head("vehicle-" + std::to_string(v.id)));
+  std::sort(heads.begin(), heads.end());
+  const messaging::GuidHead mine = messaging::identity_guid_head(identity);
+  const auto rank = static_cast<std::size_t>(std::find(heads.begin(), heads.end(), mine) - heads.begin());
+  return rank < heads.size() / 2 ? "cyclonedds" : "fastdds";
+}
+
+std::string vendor_of(const LauncherOptions& o, const sim::Scenario& sc, bool coordinator, std::size_t vehicle_index) {
   if (o.dds != "mixed") return o.dds;
+  if (!o.security.empty())
+    return secure_mixed_vendor(sc, coordinator ? "coordinator" : "vehicle-" + std::to_string(sc.vehicles[vehicle_index].id));
   if (coordinator) return "fastdds";
   return vehicle_index % 2 == 0 ? "cyclonedds" : "fastdds";
 }
@@ -455,7 +470,8 @@ nlohmann::json read_json(const fs::path& p) {
 void add_launcher_options(CLI::App& run, LauncherOptions& o) {
   const char* group = "Distributed run (without --inprocess)";
   run.add_option("--dds", o.dds, "DDS vendors: every process on fastdds or cyclonedds, or mixed (the coordinator on Fast DDS, "
-                                 "the vehicles alternating Cyclone, Fast, ...)")
+                                 "the vehicles alternating Cyclone, Fast, ...; with --security: placed so that every "
+                                 "Cyclone-Fast pair can authenticate, docs/SECURITY.md)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "mixed"}))
       ->capture_default_str()
       ->group(group);
@@ -524,7 +540,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   {
     Child c;
     c.name = "coordinator";
-    c.vendor = vendor_of(o, true, 0);
+    c.vendor = vendor_of(o, sc, true, 0);
     c.argv = {coordinator_exe};
     common(c.argv, c.vendor);
     c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", exact(o.loss_timeout_s)});
@@ -535,7 +551,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     Child c;
     c.name = "vehicle-" + std::to_string(sc.vehicles[i].id);
     c.vehicle = true;
-    c.vendor = vendor_of(o, false, i);
+    c.vendor = vendor_of(o, sc, false, i);
     c.argv = {vehicle_exe, "--id", std::to_string(sc.vehicles[i].id)};
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
