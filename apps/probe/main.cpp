@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/cli/cli.hpp"
+#include "apps/probe/attack.hpp"
 #include "apps/probe/inject.hpp"
 #include "apps/probe/json.hpp"
 #include "formsim/version.hpp"
@@ -47,6 +48,9 @@ struct Config {
   std::string dds_config;
   std::string partition;
   std::string name;
+  std::string security;              // --security DIR
+  std::string identity = "observer";  // --identity
+  std::optional<m::SecurityFiles> security_files;
   std::string type = "vehicle_state";
   std::string qos;
   bool hex = false;
@@ -117,6 +121,7 @@ m::Participant make_participant(const Config& c) {
   o.name = c.name;
   o.config_dir = c.dds_config;
   o.partition = c.partition;
+  o.security = c.security_files;
   return m::Participant::create(*m::parse_vendor(c.dds), c.domain, o);
 }
 
@@ -429,6 +434,22 @@ int main(int argc, char** argv) {
   receive->add_option("--known-ids", c.known_ids, "Accept only these vehicle/participant ids (default: any)")
       ->delimiter(',');
 
+  app.add_option("--security", c.security, "DDS Security: PKI folder of `formsim pki init` (docs/SECURITY.md)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--identity", c.identity, "With --security: the identity to authenticate as (observer may only read, "
+                                           "so the READY handshake is skipped)")
+      ->capture_default_str();
+  receive->alias("watch");
+
+  formsim::probe::AttackConfig attack_config;
+  CLI::App* attack = app.add_subcommand(
+      "attack", "Mount issue 11's attacks on a running formation for --duration seconds (eavesdrop, forged targets, "
+                "chief state, FAILED status, ABORT, START); one JSON line per attack; see apps/probe/attack.hpp");
+  attack->add_option("--duration", attack_config.duration_s, "Seconds to attack")->check(CLI::PositiveNumber)->capture_default_str();
+  attack->add_option("--period", attack_config.period_s, "Seconds between two rounds of forgeries")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   formsim::probe::InjectConfig inject_config;
   CLI::App* inject = app.add_subcommand(
       "inject", "Forge one bad sample per kind into a running formation (vehicle_state to the coordinator, group_targets "
@@ -456,7 +477,24 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!c.security.empty()) {
+    try {
+      c.security_files = m::load_security_files(c.security, c.identity);
+    } catch (const m::SecurityError& e) {
+      std::cerr << "formsim-probe: " << e.what() << "\n";
+      return 2;
+    }
+    if (c.identity == m::kObserverIdentity) c.handshake = false;  // may not publish its status
+  }
   try {
+    if (attack->parsed()) {
+      attack_config.dds = c.dds;
+      attack_config.domain = c.domain;
+      attack_config.dds_config = c.dds_config;
+      attack_config.name = c.name;
+      attack_config.security = c.security_files;
+      return formsim::probe::run_attack(attack_config);
+    }
     if (inject->parsed()) {
       inject_config.dds = c.dds;
       inject_config.domain = c.domain;
