@@ -8,3 +8,4 @@ formsim_unit_test(messaging_convert_test SOURCES convert_test.cpp DEPS ${_vendor
 formsim_unit_test(messaging_qos_test SOURCES qos_test.cpp DEPS ${_vendor_deps} LABELS messaging)
 formsim_unit_test(messaging_endpoint_test SOURCES endpoint_test.cpp
                   DEPS formsim::messaging formsim_messaging_testing LABELS messaging)
+formsim_unit_test(messaging_security_test SOURCES security_test.cpp DEPS formsim_security LABELS "messaging;security")
