@@ -1,0 +1,167 @@
+#!/usr/bin/env bash
+# DDS Security tests with real processes (tests/security.cmake, docs/SECURITY.md). One case per call:
+#
+#   secure.sh --case CASE --build BUILD --source SRC --domain D
+#
+#   hashes    secure formation over fastdds, cyclonedds, mixed: the in-process telemetry_sha256,
+#             summary.json "security": true
+#   watch     during a secure run: a probe without credentials is not matched and gets 0 samples;
+#             one with the observer identity gets the run's group targets
+#   attacks   during a secure mixed run: formsim-probe attack without credentials (both vendors) and
+#             with vehicle-2's (both vendors): hash unchanged, exit 0, forgeries denied or rejected
+#   badfiles  tampered permissions, a foreign CA's certificate: exit 2, one line naming the file
+#   pairing   Cyclone <-> Fast DDS authenticate when the Cyclone side has the smaller GUID, not else
+#
+# Every process runs in this script's own session and is killed by pid on exit; every command has its
+# own deadline. No assertion is on how fast anything ran.
+set -uo pipefail
+
+case_name="" build="" source="" domain=""
+while (($#)); do
+  case "$1" in
+    --case) case_name=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --source) source=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    *) echo "secure.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[[ -n "$case_name" && -d "$build" && -d "$source" && -n "$domain" ]] || { echo "secure.sh: need --case --build --source --domain" >&2; exit 2; }
+if [[ "$(ps -o sid= -p $$ | tr -d ' ')" != "$$" ]]; then
+  exec setsid bash "$0" --case "$case_name" --build "$build" --source "$source" --domain "$domain"
+fi
+
+formsim="$build/apps/formsim/formsim"
+vehicle="$build/apps/formsim/formsim-vehicle"
+probe="$build/apps/probe/formsim-probe"
+scen="$source/scenarios/formation-converse.toml"
+work=$(mktemp -d)
+pki="$work/pki"
+
+cleanup() {
+  local code=$?
+  trap - EXIT INT TERM
+  local mine
+  mine=$(ps -o pid= -s $$ | tr -d ' ' | grep -vx "$$" || true)
+  for p in $mine; do kill -TERM "$p" 2>/dev/null || true; done
+  [[ -n "$mine" ]] && sleep 1
+  mine=$(ps -o pid= -s $$ | tr -d ' ' | grep -vx "$$" || true)
+  for p in $mine; do kill -KILL "$p" 2>/dev/null || true; done
+  if ((code != 0)); then
+    echo "--- $case_name failed (exit $code); logs:" >&2
+    for f in "$work"/*.txt "$work"/*/logs/*.log; do [[ -s "$f" ]] && { echo "--- $f" >&2; tail -n 15 "$f" >&2; }; done
+  fi
+  rm -rf "$work"
+  exit "$code"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+timeout 60 "$formsim" pki init "$pki" --scenario "$scen" > "$work/pki.txt" || fail "pki init"
+inproc_hash() {
+  timeout 120 "$formsim" run "$scen" --inprocess --out "$work/inproc" --no-plots > /dev/null 2>&1 || fail "in-process run"
+  json "$work/inproc/summary.json" "d['telemetry_sha256']"
+}
+# secure_run OUT VENDORS [more formsim run options]: a secure distributed run on our domain.
+secure_run() {
+  local out=$1 dds=$2; shift 2
+  timeout 180 "$formsim" run "$scen" --dds "$dds" --security "$pki" --domain "$domain" --out "$work/$out" --no-plots -q \
+    --startup-timeout 30 "$@" > "$work/$out.txt" 2>&1
+}
+
+case "$case_name" in
+  hashes)
+    want=$(inproc_hash)
+    for dds in fastdds cyclonedds mixed; do
+      secure_run "$dds" "$dds" || fail "secure $dds run exited $?"
+      got=$(json "$work/$dds/summary.json" "d['telemetry_sha256']")
+      sec=$(json "$work/$dds/summary.json" "d['security']")
+      echo "secure $dds: telemetry_sha256 $got (in process $want), security $sec"
+      [[ "$got" == "$want" && "$sec" == "True" ]] || fail "secure $dds"
+    done ;;
+  watch)
+    # Paced (40x real time, about 10 s) so that the watchers see the run.
+    secure_run run mixed --realtime --speed 40 & run=$!
+    timeout 30 "$probe" --dds fastdds --domain "$domain" --timeout 12 watch --type group_targets --no-handshake \
+      > "$work/plain.txt" 2>&1 &
+    timeout 30 "$probe" --dds cyclonedds --domain "$domain" --timeout 12 --security "$pki" watch --type group_targets \
+      > "$work/observer.txt" 2>&1 &
+    wait $run || fail "secure run exited $?"
+    wait
+    plain=$(grep -c '"type":"group_targets"' "$work/plain.txt")
+    observed=$(grep -c '"type":"group_targets"' "$work/observer.txt")
+    echo "without credentials: $plain group_targets samples; observer identity: $observed"
+    ((plain == 0 && observed > 0)) || fail "watch"
+    ;;
+  attacks)
+    want=$(inproc_hash)
+    secure_run run mixed --realtime --speed 40 & run=$!
+    sleep 1
+    for dds in fastdds cyclonedds; do
+      timeout 30 "$probe" --dds "$dds" --domain "$domain" attack --duration 8 > "$work/none-$dds.txt" 2>&1 &
+      timeout 30 "$probe" --dds "$dds" --domain "$domain" --security "$pki" --identity vehicle-2 attack --duration 8 \
+        > "$work/v2-$dds.txt" 2>&1 &
+    done
+    wait $run || fail "secure run under attack exited $?"
+    wait
+    got=$(json "$work/run/summary.json" "d['telemetry_sha256']")
+    echo "under attack: telemetry_sha256 $got (in process $want)"
+    [[ "$got" == "$want" ]] || fail "hash changed under attack"
+    for dds in fastdds cyclonedds; do
+      grep -q '"attack":"eavesdrop","samples":0,' "$work/none-$dds.txt" || fail "$dds attacker without credentials eavesdropped"
+      grep -q '"attack":"eavesdrop","samples":[1-9]' "$work/v2-$dds.txt" || fail "vehicle-2 reads the run (it may)"
+      for a in group_targets abort start; do
+        grep -q "\"attack\":\"$a\",\"writer\":\"denied\"" "$work/v2-$dds.txt" || fail "vehicle-2 ($dds) may publish $a"
+      done
+    done
+    forged=$(python3 - "$work/run/stats" <<'EOF'
+import json, pathlib, sys
+n = 0
+for f in pathlib.Path(sys.argv[1]).glob('*.json'):
+    for r in json.loads(f.read_text()).get('readers', {}).values():
+        n += r['rejected'].get('forged_source', 0)
+print(n)
+EOF
+)
+    echo "forged_source rejections counted by the formation: $forged"
+    ((forged > 0)) || fail "vehicle-2's forged chief state / FAILED status not rejected as forged_source"
+    ;;
+  badfiles)
+    cp -r "$pki" "$work/bad"
+    sed -i 's|<topic>formsim/vehicle_state</topic>|<topic>formsim/group_targets</topic>|' "$work/bad/vehicle-1/permissions.p7s"
+    timeout 30 "$vehicle" --id 1 --scenario "$scen" --domain "$domain" --security "$work/bad" --out "$work/o" \
+      > /dev/null 2> "$work/tampered.txt"
+    code=$?
+    echo "tampered permissions: exit $code: $(cat "$work/tampered.txt")"
+    ((code == 2)) && [[ $(wc -l < "$work/tampered.txt") == 1 ]] && grep -q "vehicle-1/permissions.p7s: signature does not verify" \
+      "$work/tampered.txt" || fail "tampered permissions"
+    timeout 60 "$formsim" pki init "$work/other" --vehicles 3 > /dev/null || fail "second pki"
+    rm -rf "$work/bad/vehicle-1" && cp -r "$work/other/vehicle-1" "$work/bad/vehicle-1"
+    timeout 60 "$formsim" run "$scen" --security "$work/bad" --domain "$domain" --out "$work/o" --no-plots \
+      > /dev/null 2> "$work/foreign.txt"
+    code=$?
+    echo "foreign CA: exit $code: $(cat "$work/foreign.txt")"
+    ((code == 2)) && [[ $(wc -l < "$work/foreign.txt") == 1 ]] && grep -q "vehicle-1/cert.pem: not issued by the CA of this folder" \
+      "$work/foreign.txt" || fail "foreign CA"
+    ;;
+  pairing)
+    # GUID heads (security_test): vehicle-2 8c2c.. < vehicle-3 8eb7.. < vehicle-1 98be...
+    pair() {  # pair CYCLONE_ID FAST_ID: a Fast DDS publisher, a Cyclone DDS receiver
+      timeout 30 "$probe" --dds cyclonedds --domain "$domain" --timeout 10 --security "$pki" --identity "$1" \
+        receive --type vehicle_state --expect 1 --no-handshake > "$work/recv-$1.txt" 2>&1 & local r=$!
+      timeout 30 "$probe" --dds fastdds --domain "$domain" --timeout 10 --security "$pki" --identity "$2" --name "$2" \
+        publish --type vehicle_state --ids "$2" --count 200 --period 0.05 --no-handshake > /dev/null 2>&1 &
+      wait $r
+    }
+    pair vehicle-3 vehicle-1; lower=$?
+    pair vehicle-1 vehicle-2; higher=$?
+    echo "Cyclone side with the smaller GUID: receiver exit $lower; with the larger: receiver exit $higher"
+    ((lower == 0)) || fail "Cyclone-initiated handshake did not authenticate"
+    ((higher != 0)) || fail "Fast-DDS-initiated handshake works now: the secure mixed placement is no longer needed"
+    ;;
+  *) echo "secure.sh: unknown case $case_name" >&2; exit 2 ;;
+esac
+echo "secure.sh $case_name: ok"
