@@ -280,6 +280,7 @@ int run_receive(const Config& c) {
   const auto format = c.hex ? formsim::probe::DoubleFormat::kHex : formsim::probe::DoubleFormat::kNumber;
   std::vector<T> samples;
   std::uint64_t received = 0;
+  int matched_writers = 0;  // most writers matched at once (0: nobody could reach this probe)
   std::uint64_t sync_samples = 0;
   auto done = [&] {
     return c.expect > 0 && received >= c.expect && reader.stats().rejected_total() >= c.expect_rejections;
@@ -291,6 +292,7 @@ int run_receive(const Config& c) {
     }
     samples.clear();
     reader.take(samples);
+    matched_writers = std::max(matched_writers, reader.matched_writers());
     for (const T& s : samples) {
       if (s.header.source_id == kSyncSource) {
         if (sync_samples++ == 0 && presence) {
@@ -303,6 +305,7 @@ int run_receive(const Config& c) {
     }
   }
 
+  matched_writers = std::max(matched_writers, reader.matched_writers());
   deadline.note("received " + std::to_string(received) + " samples");
   const m::ReaderStats& stats = reader.stats();
   nlohmann::ordered_json rejected = nlohmann::ordered_json::object();
@@ -313,6 +316,7 @@ int run_receive(const Config& c) {
               {"topic", reader.topic()},
               {"accepted", stats.accepted - sync_samples},
               {"sync_samples", sync_samples},
+              {"matched_writers", matched_writers},
               {"rejected", rejected}});
   // Stay until the publishers are done (they finish once we acknowledged everything): a reader that
   // exits before acknowledging leaves a Fast DDS writer waiting until Cyclone's lease (10 s) expires,

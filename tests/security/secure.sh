@@ -93,8 +93,9 @@ case "$case_name" in
     wait
     plain=$(grep -c '"type":"group_targets"' "$work/plain.txt")
     observed=$(grep -c '"type":"group_targets"' "$work/observer.txt")
-    echo "without credentials: $plain group_targets samples; observer identity: $observed"
-    ((plain == 0 && observed > 0)) || fail "watch"
+    plain_matched=$(grep -o '"matched_writers":[0-9]*' "$work/plain.txt" | cut -d: -f2)
+    echo "without credentials: $plain group_targets samples, $plain_matched writers matched; observer identity: $observed samples"
+    ((plain == 0 && plain_matched == 0 && observed > 0)) || fail "watch"
     ;;
   attacks)
     want=$(inproc_hash)
