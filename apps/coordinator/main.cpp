@@ -162,6 +162,7 @@ class CoordinatorProcess {
     o.name = std::string(m::kCoordinatorId);
     o.config_dir = c_.dds_config;
     o.replaces_crashed = resume_.has_value();  // a takeover: the dead coordinator's ports may be left
+    o.security = c_.security_files;
     return o;
   }
   m::ReaderOptions reader_options() const {
@@ -773,7 +774,9 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = formsim::process::parse_command_line(app, argc, argv, program)) return *code;
   m::install_stop_signals();
   const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
-  if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
+  if (!sc || !formsim::process::load_security(c, std::string(m::kCoordinatorId), program) ||
+      !formsim::process::create_output_dirs(c, program))
+    return kExitBadInput;
   try {
     std::optional<sim::JournalContents> resume;
     std::optional<sim::JournalLock> lock;  // held while this process is the active coordinator of a run

@@ -1,6 +1,8 @@
 // `formsim run` without --inprocess: see launcher.hpp.
 #include "apps/formsim/launcher.hpp"
 
+#include "messaging/security.hpp"
+
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -587,10 +589,35 @@ class Launch {
   double coordinator_timeout_s_ = 8.0;  // the vehicles' --coordinator-timeout
 };
 
-std::string vendor_of(const LauncherOptions& o, bool coordinator, std::size_t vehicle_index) {
+// Secure mixed placement (docs/SECURITY.md): a Cyclone 0.10.2 <-> Fast DDS 2.9.1 pair authenticates
+// only when the Cyclone side starts the handshake, i.e. has the smaller GUID. The GUID begins with
+// the hash of the identity's subject (messaging::identity_guid_head), so the identities are sorted by
+// it and the lower half runs Cyclone, the upper half Fast DDS: every cross-vendor pair works.
+std::string secure_mixed_vendor(const sim::Scenario& sc, const std::string& identity) {
+  std::vector<messaging::GuidHead> heads{messaging::identity_guid_head("coordinator")};
+  for (const auto& v : sc.vehicles) heads.push_back(messaging::identity_guid_head("vehicle-" + std::to_string(v.id)));
+  std::sort(heads.begin(), heads.end());
+  const messaging::GuidHead mine = messaging::identity_guid_head(identity);
+  const auto rank = static_cast<std::size_t>(std::find(heads.begin(), heads.end(), mine) - heads.begin());
+  return rank < heads.size() / 2 ? "cyclonedds" : "fastdds";
+}
+
+std::string vendor_of(const LauncherOptions& o, const sim::Scenario& sc, bool coordinator, std::size_t vehicle_index) {
   if (o.dds != "mixed") return o.dds;
+  if (!o.security.empty())
+    return secure_mixed_vendor(sc, coordinator ? "coordinator" : "vehicle-" + std::to_string(sc.vehicles[vehicle_index].id));
   if (coordinator) return "fastdds";
   return vehicle_index % 2 == 0 ? "cyclonedds" : "fastdds";
+}
+
+// Every process's identity must be usable before anything starts: "<file>: <reason>", exit 2.
+void check_identities(const sim::Scenario& sc, const std::string& dir) {
+  try {
+    messaging::load_security_files(dir, "coordinator");
+    for (const auto& v : sc.vehicles) messaging::load_security_files(dir, "vehicle-" + std::to_string(v.id));
+  } catch (const messaging::SecurityError& e) {
+    throw std::invalid_argument(std::string("--security: ") + e.what());
+  }
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -608,7 +635,8 @@ nlohmann::json read_json(const fs::path& p) {
 void add_launcher_options(CLI::App& run, LauncherOptions& o) {
   const char* group = "Distributed run (without --inprocess)";
   run.add_option("--dds", o.dds, "DDS vendors: every process on fastdds or cyclonedds, or mixed (the coordinator on Fast DDS, "
-                                 "the vehicles alternating Cyclone, Fast, ...)")
+                                 "the vehicles alternating Cyclone, Fast, ...; with --security: placed so that every "
+                                 "Cyclone-Fast pair can authenticate, docs/SECURITY.md)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "mixed"}))
       ->capture_default_str()
       ->group(group);
@@ -616,6 +644,10 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->transform(cli::decimal_range(0, 232))
       ->group(group);
   run.add_option("--dds-config", o.dds_config, "Folder with fastdds.xml and cyclonedds.xml for every process (config/README.md)")
+      ->check(CLI::ExistingDirectory)
+      ->group(group);
+  run.add_option("--security", o.security, "DDS Security: PKI folder of `formsim pki init`; every process authenticates with "
+                                           "its own identity there and the traffic is encrypted (docs/SECURITY.md)")
       ->check(CLI::ExistingDirectory)
       ->group(group);
   run.add_option("--order", o.order, "Start order of the processes (the telemetry does not depend on it)")
@@ -672,6 +704,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   if (sc.vehicles.size() > 32)
     throw std::invalid_argument(scenario_path + ": " + std::to_string(sc.vehicles.size()) +
                                 " vehicles; a distributed run takes at most 32 (use --inprocess)");
+  if (!o.security.empty()) check_identities(sc, o.security);
   const DomainLock domain(o.domain);
   const fs::path out(out_dir);
   std::error_code ec;
@@ -686,6 +719,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
                        "--startup-timeout", exact(o.startup_timeout_s), "--heartbeat-period",
                        exact(o.heartbeat_period_s), "--max-telemetry-gb", exact(o.max_telemetry_gb)});
     if (!o.dds_config.empty()) a.insert(a.end(), {"--dds-config", o.dds_config});
+    if (!o.security.empty()) a.insert(a.end(), {"--security", o.security});
     if (seed_override >= 0) a.insert(a.end(), {"--seed", std::to_string(seed_override)});
   };
   const double coordinator_timeout_s = std::max(2.0, 4.0 * o.loss_timeout_s);
@@ -693,7 +727,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   for (int standby = 0; standby <= (o.standby_coordinator ? 1 : 0); ++standby) {
     Child c;
     c.name = standby ? "coordinator-standby" : "coordinator";
-    c.vendor = vendor_of(o, true, 0);
+    c.vendor = vendor_of(o, sc, true, 0);
     c.argv = {coordinator_exe};
     common(c.argv, c.vendor);
     c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", exact(o.loss_timeout_s)});
@@ -708,7 +742,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     Child c;
     c.name = "vehicle-" + std::to_string(sc.vehicles[i].id);
     c.vehicle = true;
-    c.vendor = vendor_of(o, false, i);
+    c.vendor = vendor_of(o, sc, false, i);
     c.argv = {vehicle_exe, "--id", std::to_string(sc.vehicles[i].id)};
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
@@ -791,6 +825,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (co.contains("realtime")) d["realtime_jitter"] = co["realtime"];
   }
   s["distributed"] = d;
+  s["security"] = !o.security.empty();
   sim::write_summary(out_dir, s);
   return s;
 }
