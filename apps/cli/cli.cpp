@@ -1,6 +1,8 @@
 #include "apps/cli/cli.hpp"
 
 #include <charconv>
+#include <cmath>
+#include <stdexcept>
 #include <istream>
 #include <iterator>
 #include <memory>
@@ -57,6 +59,48 @@ CLI::Validator decimal_range(std::int64_t lo, std::int64_t hi) {
         return std::string();
       },
       "INT in " + range);
+}
+
+namespace {
+// The number in `value`, or why it is none or not finite.
+std::string read_finite(const std::string& value, double& v) {
+  const std::string shown = one_line(value, 40);
+  std::size_t used = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    return "'" + shown + "' is not a number";
+  }
+  if (used != value.size()) return "'" + shown + "' is not a number";
+  if (!std::isfinite(v)) return shown + " is not a finite number";
+  return std::string();
+}
+}  // namespace
+
+CLI::Validator positive_finite(bool allow_zero) {
+  const std::string what = allow_zero ? "a finite number >= 0" : "a finite number > 0";
+  return CLI::Validator(
+      [allow_zero, what](const std::string& value) -> std::string {
+        double v = 0.0;
+        if (std::string e = read_finite(value, v); !e.empty()) return e + " (must be " + what + ")";
+        if (allow_zero ? v < 0.0 : v <= 0.0) return one_line(value, 40) + " is not " + what;
+        return std::string();
+      },
+      allow_zero ? "FINITE >= 0" : "FINITE > 0");
+}
+
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream r;
+  r << "[" << lo << ", " << hi << "]";
+  const std::string range = r.str();
+  return CLI::Validator(
+      [lo, hi, range](const std::string& value) -> std::string {
+        double v = 0.0;
+        if (std::string e = read_finite(value, v); !e.empty()) return e + " (must be in " + range + ")";
+        if (v < lo || v > hi) return one_line(value, 40) + " is not in " + range;
+        return std::string();
+      },
+      "FINITE in " + range);
 }
 
 std::string one_line(std::string_view what, std::size_t max_bytes) {

@@ -21,6 +21,13 @@ void add_config_option(CLI::App& app, const std::string& help);
 // added with Option::transform (a check() may not change the value).
 CLI::Validator decimal_range(std::int64_t lo, std::int64_t hi);
 
+// A double option's value that is a finite number > 0 (timeouts, periods, speeds), or >= 0 with
+// allow_zero. CLI::PositiveNumber and CLI::Range let NaN through (every comparison with NaN is
+// false) and infinity through: `--loss-timeout nan` disabled the loss detection.
+CLI::Validator positive_finite(bool allow_zero = false);
+// A double option's value that is finite and in [lo, hi] (NaN is not).
+CLI::Validator finite_range(double lo, double hi);
+
 // `what` as one line (line ends become spaces) of at most `max_bytes` (cut on a UTF-8 boundary,
 // with the full size): what an error line may echo of the user's input.
 std::string one_line(std::string_view what, std::size_t max_bytes = 400);

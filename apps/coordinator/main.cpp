@@ -36,6 +36,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli/cli.hpp"
 #include "apps/coordinator/convert.hpp"
 #include "apps/process/process_cli.hpp"
 #include "messaging/lockstep.hpp"
@@ -611,15 +612,15 @@ int main(int argc, char** argv) {
   formsim::process::add_process_options(app, c, program, "telemetry/coordinator.csv, stats/coordinator.json");
   app.add_option("--startup-timeout", c.startup_timeout_s,
                  "Seconds to wait for every vehicle to be ready; then exit 1 naming the missing ones")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--loss-timeout", c.loss_timeout_s,
                  "Declare a vehicle lost when it has been silent this long while the coordinator waits for it [s] "
                  "(docs/LOCKSTEP.md)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when live vehicles send no state of a tick for this long [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_flag("--realtime", c.realtime, "Pace the ticks to the wall clock (the telemetry is the same) and report tick jitter");
-  app.add_option("--speed", c.speed, "With --realtime: simulated seconds per wall-clock second")->check(CLI::PositiveNumber)
+  app.add_option("--speed", c.speed, "With --realtime: simulated seconds per wall-clock second")->check(formsim::cli::positive_finite())
       ->capture_default_str();
   app.add_flag("--progress", c.progress, "Print 'progress <done> <ticks>' lines on stdout");
   app.add_flag("-q,--quiet", c.quiet, "Print errors and decisions only");

@@ -459,19 +459,19 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->group(group);
   run.add_option("--order-seed", o.order_seed, "Seed of --order random")->capture_default_str()->group(group);
   run.add_option("--start-stagger", o.start_stagger_s, "Seconds between two process starts")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::positive_finite(true))
       ->group(group);
   run.add_option("--startup-timeout", o.startup_timeout_s, "Seconds every process waits for the others at start-up")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_option("--loss-timeout", o.loss_timeout_s, "Silence after which the coordinator declares a vehicle lost [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_flag("--realtime", o.realtime, "Pace the lockstep to the wall clock (same telemetry) and report tick jitter")->group(group);
   run.add_option("--speed", o.speed, "With --realtime: simulated seconds per wall-clock second")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_flag("-q,--quiet", o.quiet, "Print only errors, warnings and decisions of the processes")->group(group);

@@ -222,7 +222,7 @@ void add_run_command(CLI::App& app) {
       ->transform(cli::decimal_range(1, 100000));
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
                   "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(cli::positive_finite())->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_run.py");
   cmd->add_option("--python", o->python, "Python interpreter with matplotlib for the plots (default: the one found at build time)");
   cmd->add_option("--plot-script", o->plot_script,

@@ -385,7 +385,7 @@ int main(int argc, char** argv) {
       ->check([](const std::string& s) { return s.empty() || s.size() > 32 ? "must have 1..32 characters" : ""; });
   app.add_flag("-v,--verbose", c.verbose, "Print progress (participant, matches, handshake) with timestamps to stderr");
   app.add_option("--timeout", c.timeout_s, "Give up after this many seconds (0: never, receive only)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(formsim::cli::positive_finite(true))
       ->capture_default_str();
 
   auto add_common = [&](CLI::App* sub) {
@@ -409,7 +409,7 @@ int main(int argc, char** argv) {
   publish->add_option("--readers", c.readers, "Wait for this many matched (and ready) readers first; 0: none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  publish->add_option("--period", c.period_s, "Seconds between samples")->check(CLI::NonNegativeNumber);
+  publish->add_option("--period", c.period_s, "Seconds between samples")->check(formsim::cli::positive_finite(true));
   publish->add_flag("--print", c.print, "Print each sample sent as a JSON line");
 
   CLI::App* receive = app.add_subcommand("receive", "Print samples as JSON lines until --expect arrived");
@@ -424,7 +424,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   receive->add_option("--linger", c.linger_s,
                       "After the last expected sample, wait at most this many seconds for the publishers to finish")
-      ->check(CLI::NonNegativeNumber)
+      ->check(formsim::cli::positive_finite(true))
       ->capture_default_str();
   receive->add_option("--known-ids", c.known_ids, "Accept only these vehicle/participant ids (default: any)")
       ->delimiter(',');
@@ -440,7 +440,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   inject->add_option("--after-tick", inject_config.after_tick, "Start once the run passed this tick")->capture_default_str();
   inject->add_option("--rounds", inject_config.rounds, "Rounds of one sample per kind")->check(CLI::PositiveNumber)->capture_default_str();
-  inject->add_option("--round-gap", inject_config.round_gap_s, "Seconds between rounds")->check(CLI::NonNegativeNumber)->capture_default_str();
+  inject->add_option("--round-gap", inject_config.round_gap_s, "Seconds between rounds")->check(formsim::cli::positive_finite(true))->capture_default_str();
   inject->add_option("--vehicles", inject_config.vehicles, "group_targets readers to wait for")->check(CLI::PositiveNumber)->capture_default_str();
 
   try {

@@ -32,10 +32,10 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
       ->transform(cli::decimal_range(0, INT64_MAX));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
-      ->check(CLI::Range(0.001, 10.0))->capture_default_str();
+      ->check(cli::finite_range(0.001, 10.0))->capture_default_str();
   app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
                  "Refuse a run whose telemetry (all processes) could exceed this many GB (an upper bound)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(cli::positive_finite())->capture_default_str();
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {

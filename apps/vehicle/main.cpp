@@ -435,12 +435,12 @@ int main(int argc, char** argv) {
   app.add_option("--id", c.id, "Vehicle id: the `id` of one [[vehicle]] table of the scenario")->required()
       ->transform(formsim::cli::decimal_range(1, 4294967295LL));
   app.add_option("--startup-timeout", c.startup_timeout_s, "Seconds to wait for the coordinator to start the run")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--coordinator-timeout", c.coordinator_timeout_s,
                  "Give up when the coordinator has been silent this long during the run [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when one tick's targets take longer than this [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_flag("-q,--quiet", c.quiet, "Print errors only");
   app.footer("Example (one terminal per process, any start order; the same --domain everywhere):\n"
              "  formsim-coordinator --scenario scenarios/formation-converse.toml --domain 7 --out out/conv\n"

@@ -61,6 +61,19 @@ void set_xcdr1(dds::DataRepresentationQosPolicy& r) {
   r.m_value.push_back(dds::XCDR_DATA_REPRESENTATION);
 }
 
+// Loss repair (docs/LOCKSTEP.md "Lost packets"): a reliable writer heartbeats every profile period
+// while it has unacknowledged data and answers a NACK at once (Fast DDS waits 5 ms by default); a
+// reader answers a heartbeat at once (5 ms by default). A lost lockstep sample then costs about one
+// heartbeat period plus a round trip instead of 5-10 ms more.
+void set_loss_repair(dds::DataWriterQos& q, const QosProfile& p) {
+  q.reliable_writer_qos().times.heartbeatPeriod = to_duration(p.heartbeat_period_ns);
+  q.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::c_TimeZero;
+  q.reliable_writer_qos().times.nackSupressionDuration = eprosima::fastrtps::c_TimeZero;
+}
+void set_loss_repair(dds::DataReaderQos& q) {
+  q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::c_TimeZero;
+}
+
 }  // namespace
 
 dds::TopicQos topic_qos(const QosProfile& p) {
@@ -83,7 +96,7 @@ dds::DataWriterQos writer_qos(const QosProfile& p) {
   q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  q.reliable_writer_qos().times.heartbeatPeriod = to_duration(p.heartbeat_period_ns);
+  set_loss_repair(q, p);
   return q;
 }
 
@@ -97,6 +110,7 @@ dds::DataReaderQos reader_qos(const QosProfile& p) {
   q.user_data().clear();
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  set_loss_repair(q);
   return q;
 }
 
