@@ -1,6 +1,14 @@
 #include "apps/cli/cli.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
 #include <cmath>
 #include <stdexcept>
 #include <istream>
@@ -101,6 +109,33 @@ CLI::Validator finite_range(double lo, double hi) {
         return std::string();
       },
       "FINITE in " + range);
+}
+
+namespace {
+std::mutex claims_mutex;
+std::map<std::string, int> claims;  // OUT/.owners/<name> -> the descriptor holding its flock
+}  // namespace
+
+long claim_output(const std::string& out_dir, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(out_dir) / ".owners";
+  const std::string path = (dir / name).string();
+  std::lock_guard<std::mutex> lock(claims_mutex);
+  if (claims.count(path) != 0) return 0;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+    return pid > 0 ? pid : -1;
+  }
+  const std::string me = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, me.data(), me.size(), 0) < 0) { /* the pid is only for messages */ }
+  claims[path] = fd;  // kept open (and locked) until the process ends
+  return 0;
 }
 
 std::string one_line(std::string_view what, std::size_t max_bytes) {

@@ -28,6 +28,12 @@ CLI::Validator positive_finite(bool allow_zero = false);
 // A double option's value that is finite and in [lo, hi] (NaN is not).
 CLI::Validator finite_range(double lo, double hi);
 
+// Claims the outputs called `name` in OUT (stats/<name>.json, its telemetry, its log; "launcher" for a whole `formsim run`) for this
+// process: an flock on OUT/.owners/<name>, held until the process ends (the kernel drops it when the
+// process dies, so a restarted process can claim it again). Returns 0 when this process holds it,
+// else the pid of the process that does (-1 if the claim file cannot be used). Idempotent.
+long claim_output(const std::string& out_dir, const std::string& name);
+
 // `what` as one line (line ends become spaces) of at most `max_bytes` (cut on a UTF-8 boundary,
 // with the full size): what an error line may echo of the user's input.
 std::string one_line(std::string_view what, std::size_t max_bytes = 400);

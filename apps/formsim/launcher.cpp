@@ -493,6 +493,9 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     fs::create_directories(out / sub, ec);
     if (ec) throw std::runtime_error((out / sub).string() + ": cannot create (" + ec.message() + ")");
   }
+  if (const long holder = cli::claim_output(out_dir, "launcher"); holder != 0)  // not over a live run's outputs
+    throw std::invalid_argument("--out " + out_dir + " is in use by another formsim run (process " + std::to_string(holder) +
+                                "); choose another --out");
   sim::remove_run_outputs(out_dir);  // files of an earlier run would be mistaken for this run's
 
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {

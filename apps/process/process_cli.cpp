@@ -1,6 +1,9 @@
 #include "apps/process/process_cli.hpp"
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -102,7 +105,14 @@ void write_stats_file(const std::string& out_dir, const std::string& name, const
   const fs::path dir = fs::path(out_dir) / "stats";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  const fs::path file = dir / (name + ".json");
+  fs::path file = dir / (name + ".json");
+  // Never over another live process's stats (a second coordinator on the same --out).
+  if (const long holder = cli::claim_output(out_dir, name); holder != 0) {
+    file = dir / (name + "." + std::to_string(::getpid()) + ".json");
+    std::cerr << program << ": warning: stats/" << name << ".json belongs to "
+              << (holder > 0 ? "process " + std::to_string(holder) : std::string("another process")) << "; writing "
+              << file.filename().string() << " instead\n";
+  }
   std::ofstream f(file);
   f << stats.dump(2) << "\n";
   if (!f) std::cerr << program << ": warning: cannot write " << file.string() << "\n";

@@ -246,6 +246,9 @@ class VehicleProcess {
   // ---- the tick loop ----
   void loop() {
     const m::RunControl& rc = *run_control_;
+    if (const long holder = formsim::cli::claim_output(c_.out, my_id_.str()); holder != 0)
+      throw Failure{kExitFailed, "another process (" + std::to_string(holder) + ") writes the outputs of " + my_id_.str() +
+                                     " in " + c_.out + "; give this one another --out"};
     node_.open_telemetry(sim::vehicle_telemetry_path(c_.out, me_));
     heartbeat_->set_state(m::ParticipantState::kRunning);
     note("run '" + rc.run_id.str() + "' started: ticks " + std::to_string(rc.start_tick) + ".." + std::to_string(rc.end_tick));
