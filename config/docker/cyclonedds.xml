@@ -7,5 +7,10 @@
       <Interfaces><NetworkInterface autodetermine="true"/></Interfaces>
       <AllowMulticast>true</AllowMulticast>
     </General>
+    <!-- loss repair: as config/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets") -->
+    <Internal>
+      <HeartbeatInterval min="200 us" minsched="200 us" max="100 ms">200 us</HeartbeatInterval>
+      <NackDelay>0 ms</NackDelay>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -59,12 +59,12 @@ class CleanUp : public testing::Environment {
 const testing::Environment* const kCleanUp = testing::AddGlobalTestEnvironment(new CleanUp);
 
 // stdout and stderr go to files (no pipe deadlock possible).
-Result run(const std::vector<std::string>& args) {
+Result run(const std::vector<std::string>& args, const std::string& exe = FORMSIM_EXECUTABLE) {
   static int counter = 0;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const fs::path out_path = work_dir() / ("run_" + tag + ".out");
   const fs::path err_path = work_dir() / ("run_" + tag + ".err");
-  std::vector<std::string> argv_s{FORMSIM_EXECUTABLE};
+  std::vector<std::string> argv_s{exe};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
@@ -225,6 +225,42 @@ TEST(RunCli, SeedsAreDecimalAndInRange) {
   const Result r = run({"run", scenario("observer-qmethod"), "--inprocess", "--no-plots", "--out", out.string(), "--seed", "010"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(json::parse(slurp(out / "summary.json"))["seed"], 10);
+}
+
+// GIVEN NaN, infinities, zero or a negative value WHEN given to any timeout, period or speed option of
+// formsim run, formsim-coordinator or formsim-vehicle THEN bad input (exit 2), one line naming the
+// option. (CLI11's PositiveNumber and Range let NaN through: `--loss-timeout nan` disabled loss
+// detection, `--heartbeat-period nan` busy-looped.)
+TEST(RunCli, TimeoutPeriodAndSpeedOptionsRejectNanInfAndNonPositive) {
+  const fs::path dir = fs::path(FORMSIM_EXECUTABLE).parent_path();
+  const std::string conv = scenario("formation-converse");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> programs{
+      {FORMSIM_EXECUTABLE, {"--startup-timeout", "--loss-timeout", "--speed", "--max-telemetry-gb"}},
+      {(dir / "formsim-coordinator").string(),
+       {"--startup-timeout", "--loss-timeout", "--tick-timeout", "--speed", "--heartbeat-period", "--max-telemetry-gb"}},
+      {(dir / "formsim-vehicle").string(),
+       {"--startup-timeout", "--coordinator-timeout", "--tick-timeout", "--heartbeat-period", "--max-telemetry-gb"}}};
+  for (const auto& [exe, options] : programs) {
+    for (const std::string& option : options) {
+      for (const char* value : {"nan", "NaN", "inf", "-inf", "0", "-1", "1e999"}) {
+        std::vector<std::string> args;
+        if (exe == FORMSIM_EXECUTABLE) args = {"run", conv, "--out", (work_dir() / "never").string()};
+        else args = {"--scenario", conv, "--id", "1", "--out", (work_dir() / "never").string()};
+        if (exe.find("coordinator") != std::string::npos) args.erase(args.begin() + 2, args.begin() + 4);  // no --id
+        args.insert(args.end(), {option, value});
+        const Result r = run(args, exe);
+        EXPECT_EQ(r.status, 2) << exe << " " << option << " " << value << ": " << r.err;
+        EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+        EXPECT_EQ(lines(r.err), 1) << r.err;
+      }
+    }
+  }
+  // --start-stagger is a delay, 0 allowed, but not NaN or infinity.
+  for (const char* value : {"nan", "inf", "-1"}) {
+    const Result r = run({"run", conv, "--out", (work_dir() / "never").string(), "--start-stagger", value});
+    EXPECT_EQ(r.status, 2) << value << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(work_dir() / "never" / "telemetry"));
 }
 
 // GIVEN a scenario whose telemetry could reach 150 GB (1e8 ticks) WHEN run THEN refused before the
