@@ -1,6 +1,16 @@
 #include "apps/cli/cli.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <cmath>
+#include <stdexcept>
 #include <istream>
 #include <iterator>
 #include <memory>
@@ -57,6 +67,75 @@ CLI::Validator decimal_range(std::int64_t lo, std::int64_t hi) {
         return std::string();
       },
       "INT in " + range);
+}
+
+namespace {
+// The number in `value`, or why it is none or not finite.
+std::string read_finite(const std::string& value, double& v) {
+  const std::string shown = one_line(value, 40);
+  std::size_t used = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    return "'" + shown + "' is not a number";
+  }
+  if (used != value.size()) return "'" + shown + "' is not a number";
+  if (!std::isfinite(v)) return shown + " is not a finite number";
+  return std::string();
+}
+}  // namespace
+
+CLI::Validator positive_finite(bool allow_zero) {
+  const std::string what = allow_zero ? "a finite number >= 0" : "a finite number > 0";
+  return CLI::Validator(
+      [allow_zero, what](const std::string& value) -> std::string {
+        double v = 0.0;
+        if (std::string e = read_finite(value, v); !e.empty()) return e + " (must be " + what + ")";
+        if (allow_zero ? v < 0.0 : v <= 0.0) return one_line(value, 40) + " is not " + what;
+        return std::string();
+      },
+      allow_zero ? "FINITE >= 0" : "FINITE > 0");
+}
+
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream r;
+  r << "[" << lo << ", " << hi << "]";
+  const std::string range = r.str();
+  return CLI::Validator(
+      [lo, hi, range](const std::string& value) -> std::string {
+        double v = 0.0;
+        if (std::string e = read_finite(value, v); !e.empty()) return e + " (must be in " + range + ")";
+        if (v < lo || v > hi) return one_line(value, 40) + " is not in " + range;
+        return std::string();
+      },
+      "FINITE in " + range);
+}
+
+namespace {
+std::mutex claims_mutex;
+std::map<std::string, int> claims;  // OUT/.owners/<name> -> the descriptor holding its flock
+}  // namespace
+
+long claim_output(const std::string& out_dir, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(out_dir) / ".owners";
+  const std::string path = (dir / name).string();
+  std::lock_guard<std::mutex> lock(claims_mutex);
+  if (claims.count(path) != 0) return 0;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+    return pid > 0 ? pid : -1;
+  }
+  const std::string me = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, me.data(), me.size(), 0) < 0) { /* the pid is only for messages */ }
+  claims[path] = fd;  // kept open (and locked) until the process ends
+  return 0;
 }
 
 std::string one_line(std::string_view what, std::size_t max_bytes) {

@@ -400,6 +400,9 @@ class CoordinatorProcess {
 
   // ---- the tick loop ----
   void loop() {
+    if (const long holder = formsim::cli::claim_output(c_.out, std::string(m::kCoordinatorId)); holder != 0)
+      throw Failure{kExitFailed, "another coordinator (process " + std::to_string(holder) + ") writes the outputs in " + c_.out +
+                                     "; give this one another --out"};
     if (node_) node_->open_telemetry(sim::coordinator_telemetry_path(c_.out));
     std::vector<sim::BeaconEmission> beacons;
     std::int64_t first = resume_ ? replay_journal() : -1;
@@ -748,19 +751,19 @@ int main(int argc, char** argv) {
   formsim::process::add_process_options(app, c, program, "telemetry/coordinator.csv, stats/coordinator.json");
   app.add_option("--startup-timeout", c.startup_timeout_s,
                  "Seconds to wait for every vehicle to be ready; then exit 1 naming the missing ones")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--loss-timeout", c.loss_timeout_s,
                  "Declare a vehicle lost when it has been silent this long while the coordinator waits for it [s] "
                  "(docs/LOCKSTEP.md)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when live vehicles send no state of a tick for this long [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--restart-grace", c.restart_grace_s,
                  "Hold the lockstep this much longer than the loss timeout for a silent vehicle, so that one restarted "
                  "from its journal rejoins instead of being declared lost [s] (docs/LOCKSTEP.md \"Faults\")")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite(true))->capture_default_str();
   app.add_flag("--realtime", c.realtime, "Pace the ticks to the wall clock (the telemetry is the same) and report tick jitter");
-  app.add_option("--speed", c.speed, "With --realtime: simulated seconds per wall-clock second")->check(CLI::PositiveNumber)
+  app.add_option("--speed", c.speed, "With --realtime: simulated seconds per wall-clock second")->check(formsim::cli::positive_finite())
       ->capture_default_str();
   app.add_flag("--progress", c.progress, "Print 'progress <done> <ticks>' lines on stdout");
   app.add_option("--progress-every", c.progress_every, "With --progress: a line every N ticks (default: every 1 % of the run)")
@@ -777,6 +780,8 @@ int main(int argc, char** argv) {
   if (!sc || !formsim::process::load_security(c, std::string(m::kCoordinatorId), program) ||
       !formsim::process::create_output_dirs(c, program))
     return kExitBadInput;
+  // The first coordinator on --out owns its outputs; a standby claims them when it takes over (loop()).
+  if (!c.standby) formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId));
   try {
     std::optional<sim::JournalContents> resume;
     std::optional<sim::JournalLock> lock;  // held while this process is the active coordinator of a run

@@ -656,19 +656,19 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->group(group);
   run.add_option("--order-seed", o.order_seed, "Seed of --order random")->capture_default_str()->group(group);
   run.add_option("--start-stagger", o.start_stagger_s, "Seconds between two process starts")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::positive_finite(true))
       ->group(group);
   run.add_option("--startup-timeout", o.startup_timeout_s, "Seconds every process waits for the others at start-up")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_option("--loss-timeout", o.loss_timeout_s, "Silence after which the coordinator declares a vehicle lost [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_flag("--realtime", o.realtime, "Pace the lockstep to the wall clock (same telemetry) and report tick jitter")->group(group);
   run.add_option("--speed", o.speed, "With --realtime: simulated seconds per wall-clock second")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_flag("-q,--quiet", o.quiet, "Print only errors, warnings and decisions of the processes")->group(group);
@@ -712,6 +712,9 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     fs::create_directories(out / sub, ec);
     if (ec) throw std::runtime_error((out / sub).string() + ": cannot create (" + ec.message() + ")");
   }
+  if (const long holder = cli::claim_output(out_dir, "launcher"); holder != 0)  // not over a live run's outputs
+    throw std::invalid_argument("--out " + out_dir + " is in use by another formsim run (process " + std::to_string(holder) +
+                                "); choose another --out");
   sim::remove_run_outputs(out_dir);  // files of an earlier run would be mistaken for this run's
 
   auto common = [&](std::vector<std::string>& a, const std::string& vendor) {

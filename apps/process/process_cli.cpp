@@ -1,6 +1,9 @@
 #include "apps/process/process_cli.hpp"
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,10 +38,10 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
   app.add_option("--seed", o.seed, "Override the scenario's seed (all processes of a run must agree)")
       ->transform(cli::decimal_range(0, INT64_MAX));
   app.add_option("--heartbeat-period", o.heartbeat_period_s, "Seconds between heartbeats on the status topic")
-      ->check(CLI::Range(0.001, 10.0))->capture_default_str();
+      ->check(cli::finite_range(0.001, 10.0))->capture_default_str();
   app.add_option("--max-telemetry-gb", o.max_telemetry_gb,
                  "Refuse a run whose telemetry (all processes) could exceed this many GB (an upper bound)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(cli::positive_finite())->capture_default_str();
 }
 
 bool load_security(ProcessOptions& o, const std::string& identity, const std::string& program) {
@@ -116,7 +119,14 @@ void write_stats_file(const std::string& out_dir, const std::string& name, const
   const fs::path dir = fs::path(out_dir) / "stats";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  const fs::path file = dir / (name + ".json");
+  fs::path file = dir / (name + ".json");
+  // Never over another live process's stats (a second coordinator on the same --out).
+  if (const long holder = cli::claim_output(out_dir, name); holder != 0) {
+    file = dir / (name + "." + std::to_string(::getpid()) + ".json");
+    std::cerr << program << ": warning: stats/" << name << ".json belongs to "
+              << (holder > 0 ? "process " + std::to_string(holder) : std::string("another process")) << "; writing "
+              << file.filename().string() << " instead\n";
+  }
   std::ofstream f(file);
   f << stats.dump(2) << "\n";
   if (!f) std::cerr << program << ": warning: cannot write " << file.string() << "\n";

@@ -262,6 +262,9 @@ class VehicleProcess {
   // ---- the tick loop ----
   void loop() {
     const m::RunControl& rc = *run_control_;
+    if (const long holder = formsim::cli::claim_output(c_.out, my_id_.str()); holder != 0)
+      throw Failure{kExitFailed, "another process (" + std::to_string(holder) + ") writes the outputs of " + my_id_.str() +
+                                     " in " + c_.out + "; give this one another --out"};
     node_.open_telemetry(sim::vehicle_telemetry_path(c_.out, me_));
     heartbeat_->set_state(m::ParticipantState::kRunning);
     note("run '" + rc.run_id.str() + "' started: ticks " + std::to_string(rc.start_tick) + ".." + std::to_string(rc.end_tick));
@@ -497,12 +500,12 @@ int main(int argc, char** argv) {
   app.add_option("--id", c.id, "Vehicle id: the `id` of one [[vehicle]] table of the scenario")->required()
       ->transform(formsim::cli::decimal_range(1, 4294967295LL));
   app.add_option("--startup-timeout", c.startup_timeout_s, "Seconds to wait for the coordinator to start the run")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--coordinator-timeout", c.coordinator_timeout_s,
                  "Give up when the coordinator has been silent this long during the run [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_option("--tick-timeout", c.tick_timeout_s, "Give up when one tick's targets take longer than this [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(formsim::cli::positive_finite())->capture_default_str();
   app.add_flag("-q,--quiet", c.quiet, "Print errors only");
   app.add_flag("--resume", c.resume,
                "Restart after a crash: replay OUT/journal/vehicle-<id>.bin, rejoin the run as the same admitted process "
