@@ -622,6 +622,13 @@ Scenario load_scenario(const std::string& path) {
   return doc.read_unknown_keys_first([&](const TomlDocument& d) { return read(d, path); });
 }
 
+Scenario load_scenario(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path, 0, "", "no such scenario file");
+  TomlDocument doc = TomlDocument::from_file(path);
+  for (const ScenarioOverride& o : overrides) doc.set(o.key, o.value);
+  return doc.read_unknown_keys_first([&](const TomlDocument& d) { return read(d, path); });
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& name) {
   TomlDocument doc = TomlDocument::from_string(text, name);
   return doc.read_unknown_keys_first([&](const TomlDocument& d) { return read(d, name); });

@@ -134,6 +134,13 @@ struct Scenario {
 
 // Throws ScenarioError (sim/toml_reader.hpp) naming file, line, key and problem.
 Scenario load_scenario(const std::string& path);
+// The file with `--set KEY=VALUE` overrides applied in order (TomlDocument::set), then read and
+// validated exactly like the file.
+struct ScenarioOverride {
+  std::string key;
+  std::string value;
+};
+Scenario load_scenario(const std::string& path, const std::vector<ScenarioOverride>& overrides);
 Scenario parse_scenario(const std::string& text, const std::string& name);
 
 // The Sun position (ECI, m) of the scenario's model at t seconds after the epoch. Deterministic:

@@ -128,6 +128,8 @@ int TableReader::line_of(const std::string& key) const {
 void TableReader::fail(const std::string& key, const std::string& problem) const {
   doc_->failed_table_ = table_;
   doc_->failed_key_ = key;
+  const toml::node* n = key.empty() ? nullptr : table_->get(key);
+  if (n && doc_->overridden_.count(n)) throw ScenarioError("--set", 0, key_path(key), problem);
   throw ScenarioError(doc_->file(), line_of(key), key.empty() ? path_ : key_path(key), problem);
 }
 
@@ -303,7 +305,8 @@ void TableReader::reject_unknown_keys() const {
         if (d < best) best = d, hint = "did you mean " + known + "? See";
       }
     }
-    ScenarioError e(doc_->file(), static_cast<int>(v.source().begin.line), key_path(key),
+    const bool set = doc_->overridden_.count(&v) > 0;
+    ScenarioError e(set ? "--set" : doc_->file(), set ? 0 : static_cast<int>(v.source().begin.line), key_path(key),
                     "unknown key (" + hint + " scenarios/README.md for the format)");
     e.unknown_key_ = true;
     throw e;

@@ -125,6 +125,12 @@ class TomlDocument {
   TableReader root() const;
   const std::string& file() const { return file_; }
 
+  // `--set KEY=VALUE` (sim/toml_override.cpp): puts VALUE (TOML: 0.5, "x", [1, 2], true; a bare
+  // word is a string) at the dotted KEY, creating tables on the way. A number after an array of
+  // tables selects the element whose `id` is that number (vehicle.2.estimator.drift). Errors in the
+  // path are ScenarioError("--set", …); a value the readers then refuse is reported as "--set".
+  void set(const std::string& dotted_key, const std::string& value);
+
  private:
   friend class TableReader;
   TomlDocument(std::unique_ptr<toml::table> table, std::string file);
@@ -134,6 +140,7 @@ class TomlDocument {
   std::string file_;
   mutable const toml::table* failed_table_ = nullptr;
   mutable std::string failed_key_;
+  std::set<const toml::node*> overridden_;  // values put by set(): errors on them name "--set"
 };
 
 template <class Read>
