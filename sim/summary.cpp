@@ -268,7 +268,19 @@ void write_summary(const std::string& out_dir, const nlohmann::json& summary) {
 
 namespace {
 
-nlohmann::json stats_of(const std::vector<const nlohmann::json*>& values) {
+const nlohmann::json kNullJson;
+
+// Linear interpolation between order statistics (Hyndman & Fan type 7, NumPy's default).
+double percentile(const std::vector<double>& sorted, double p) {
+  const double h = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+// `seeds[i]` is the seed of `values[i]`: the worst seed is the one with the largest value (every
+// metric is an error, a time or a magnitude; the first of equal ones).
+nlohmann::json stats_of(const std::vector<const nlohmann::json*>& values, const std::vector<std::uint64_t>& seeds) {
   const nlohmann::json& first = *values.front();
   if (first.is_object()) {
     nlohmann::json out = nlohmann::json::object();
@@ -277,7 +289,7 @@ nlohmann::json stats_of(const std::vector<const nlohmann::json*>& values) {
       for (const nlohmann::json* v : values)
         if (v->is_object() && v->contains(it.key())) sub.push_back(&(*v)[it.key()]);
       if (sub.size() != values.size()) continue;
-      nlohmann::json st = stats_of(sub);
+      nlohmann::json st = stats_of(sub, seeds);
       if (!st.is_null()) out[it.key()] = st;
     }
     return out.empty() ? nlohmann::json(nullptr) : out;
@@ -289,34 +301,61 @@ nlohmann::json stats_of(const std::vector<const nlohmann::json*>& values) {
   }
   if (!numeric) return nullptr;
   std::vector<double> x;
-  for (const nlohmann::json* v : values)
-    if (v->is_number()) x.push_back(v->get<double>());
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!values[i]->is_number()) continue;
+    const double d = values[i]->get<double>();
+    if (x.empty() || d > values[worst]->get<double>()) worst = i;
+    x.push_back(d);
+  }
   double mean = 0.0;
   for (double d : x) mean += d;
   mean /= static_cast<double>(x.size());
   double ss = 0.0;
   for (double d : x) ss += (d - mean) * (d - mean);
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
   nlohmann::json st;
   st["mean"] = mean;
   st["std"] = number_or_null(x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : kNaN);
-  st["min"] = *std::min_element(x.begin(), x.end());
-  st["max"] = *std::max_element(x.begin(), x.end());
+  st["min"] = sorted.front();
+  st["p5"] = percentile(sorted, 0.05);
+  st["p50"] = percentile(sorted, 0.50);
+  st["p95"] = percentile(sorted, 0.95);
+  st["p99"] = percentile(sorted, 0.99);
+  st["max"] = sorted.back();
+  st["worst_seed"] = seeds[worst];
   st["n"] = x.size();
   st["null"] = values.size() - x.size();
   return st;
 }
 
-void table_rows(const nlohmann::json& node, const std::string& path, std::ostringstream& out) {
-  if (node.is_object() && node.contains("mean") && node.contains("n")) {
-    char line[256];
-    const auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : kNaN; };
-    std::snprintf(line, sizeof line, "%-52s %12.5g %12.5g %12.5g %12.5g %4d\n", path.c_str(), num(node["mean"]),
-                  num(node["std"]), num(node["min"]), num(node["max"]), node["n"].get<int>());
-    out << line;
+void table_row(const nlohmann::json& node, const std::string& path, const std::string& label, std::ostringstream& out) {
+  char line[384];
+  const auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : kNaN; };
+  std::snprintf(line, sizeof line, "%-52s%s %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %10llu %4d\n", path.c_str(), label.c_str(), num(node["mean"]), num(node["std"]),
+                num(node["p5"]), num(node["p50"]), num(node["p95"]), num(node["p99"]), num(node["max"]),
+                static_cast<unsigned long long>(node["worst_seed"].get<std::uint64_t>()), node["n"].get<int>());
+  out << line;
+}
+
+bool is_stats(const nlohmann::json& node) { return node.is_object() && node.contains("mean") && node.contains("n"); }
+
+// One row per metric and, with `labels`, one per labelled statistics (a sweep's values) under it.
+void table_rows(const std::vector<const nlohmann::json*>& nodes, const std::vector<std::string>& labels,
+                const std::string& path, std::ostringstream& out) {
+  const nlohmann::json& first = *nodes.front();
+  if (is_stats(first)) {
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (is_stats(*nodes[i])) table_row(*nodes[i], path, labels[i], out);
     return;
   }
-  if (!node.is_object()) return;
-  for (auto it = node.begin(); it != node.end(); ++it) table_rows(*it, path.empty() ? it.key() : path + "." + it.key(), out);
+  if (!first.is_object()) return;
+  for (auto it = first.begin(); it != first.end(); ++it) {
+    std::vector<const nlohmann::json*> sub;
+    for (const nlohmann::json* n : nodes) sub.push_back(n->contains(it.key()) ? &(*n)[it.key()] : &kNullJson);
+    table_rows(sub, labels, path.empty() ? it.key() : path + "." + it.key(), out);
+  }
 }
 
 }  // namespace
@@ -324,19 +363,35 @@ void table_rows(const nlohmann::json& node, const std::string& path, std::ostrin
 nlohmann::json monte_carlo_statistics(const std::vector<nlohmann::json>& summaries) {
   if (summaries.empty()) return nlohmann::json::object();
   std::vector<const nlohmann::json*> ptrs;
-  for (const auto& s : summaries) ptrs.push_back(&s);
-  nlohmann::json st = stats_of(ptrs);
-  for (const char* drop : {"seed", "duration_s", "step_s", "steady_state_start_s", "settle_threshold_deg", "processes"})
+  std::vector<std::uint64_t> seeds;
+  for (const auto& s : summaries) {
+    ptrs.push_back(&s);
+    seeds.push_back(s.contains("seed") && s["seed"].is_number_unsigned() ? s["seed"].get<std::uint64_t>() : 0);
+  }
+  nlohmann::json st = stats_of(ptrs, seeds);
+  // Settings, and the wall-clock figures: they differ between two runs of the same seed.
+  for (const char* drop : {"seed", "duration_s", "step_s", "steady_state_start_s", "settle_threshold_deg", "processes",
+                           "steps", "wall_s", "realtime_factor", "ticks_per_s"})
     if (st.is_object()) st.erase(drop);
   return st;
 }
 
-std::string monte_carlo_table(const nlohmann::json& statistics) {
+std::string monte_carlo_table(const nlohmann::json& statistics) { return monte_carlo_table({&statistics}, {""}, ""); }
+
+std::string monte_carlo_table(const std::vector<const nlohmann::json*>& statistics, const std::vector<std::string>& labels,
+                              const std::string& label_head) {
+  std::size_t width = 0;
+  for (const std::string& l : labels) width = std::max(width, l.size());
+  width = labels.size() > 1 || !label_head.empty() ? std::max(width, label_head.size()) : 0;
+  const auto pad = [width](const std::string& s) { return width == 0 ? std::string() : " " + s + std::string(width - s.size(), ' '); };
+  std::vector<std::string> padded;
+  for (const std::string& l : labels) padded.push_back(pad(l));
   std::ostringstream out;
-  char head[256];
-  std::snprintf(head, sizeof head, "%-52s %12s %12s %12s %12s %4s\n", "metric", "mean", "std", "min", "max", "n");
+  char head[384];
+  std::snprintf(head, sizeof head, "%-52s%s %11s %11s %11s %11s %11s %11s %11s %10s %4s\n", "metric", pad(label_head).c_str(),
+                "mean", "std", "p5", "p50", "p95", "p99", "max", "worst_seed", "n");
   out << head;
-  table_rows(statistics, "", out);
+  if (!statistics.empty()) table_rows(statistics, padded, "", out);
   return out.str();
 }
 

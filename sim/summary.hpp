@@ -51,10 +51,15 @@ std::string telemetry_sha256(const std::string& out_dir, const Scenario& scenari
 nlohmann::json summarize(const std::string& out_dir, const Scenario& scenario, const RunInfo& info);
 void write_summary(const std::string& out_dir, const nlohmann::json& summary);
 
-// Mean, sample standard deviation, min and max of every numeric metric over several runs' summaries
-// (same shape; non-numeric fields are skipped; nulls are left out of the statistics and counted).
+// Mean, sample standard deviation, min, 5/50/95/99 % percentiles (linear interpolation, NumPy's
+// default), max and the worst seed (largest value) of every numeric metric over several runs'
+// summaries (same shape; non-numeric fields, settings and wall-clock figures are skipped; nulls are
+// left out of the statistics and counted).
 nlohmann::json monte_carlo_statistics(const std::vector<nlohmann::json>& summaries);
 // The same as a readable table (one line per metric).
 std::string monte_carlo_table(const nlohmann::json& statistics);
+// Several statistics in one table (a sweep): under each metric one line per statistics, labelled.
+std::string monte_carlo_table(const std::vector<const nlohmann::json*>& statistics, const std::vector<std::string>& labels,
+                              const std::string& label_head);
 
 }  // namespace formsim::sim

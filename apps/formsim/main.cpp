@@ -14,6 +14,7 @@
 
 #include "apps/cli/cli.hpp"
 #include "apps/formsim/env_command.hpp"
+#include "apps/formsim/monte_carlo_run.hpp"
 #include "apps/formsim/run_command.hpp"
 #include "apps/formsim/summarize_command.hpp"
 #include "formsim/version.hpp"
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   formsim::app::add_env_command(app);
   formsim::app::add_run_command(app);
   formsim::app::add_summarize_command(app);
+  formsim::app::add_merge_command(app);
 
   try {
     app.parse(argc, argv);

@@ -20,10 +20,13 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/cli/cli.hpp"
 #include "apps/formsim/launcher.hpp"
+#include "apps/formsim/monte_carlo_run.hpp"
+#include "apps/formsim/progress.hpp"
 #include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
@@ -43,6 +46,10 @@ struct RunOptions {
   bool inprocess = false;
   long long seed = -1;  // -1: the scenario's
   int monte_carlo = 0;
+  int jobs = 0;                   // 0: the cores
+  std::vector<std::string> sets;  // --set KEY=VALUE
+  std::string sweep;              // --sweep KEY=v1,v2
+  std::string shard;              // --shard I/N
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
   bool no_plots = false;
   std::string python;       // empty: from plot_run.python (data_file), else python3
@@ -101,9 +108,9 @@ int run_plots(const RunOptions& o, const std::string& out_dir) {
   return code;
 }
 
-sim::Scenario load(const std::string& path) {
+sim::Scenario load(const std::string& path, const std::vector<sim::ScenarioOverride>& overrides) {
   try {
-    return sim::load_scenario(path);
+    return sim::load_scenario(path, overrides);
   } catch (const sim::ScenarioError& e) {
     throw std::invalid_argument(e.what());
   }
@@ -135,18 +142,11 @@ void print_summary(const nlohmann::json& s) {
 }
 
 // One run into `dir`: telemetry, summary.json.
-nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool progress) {
+nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool quiet) {
   sim::RunOptions ro;
-  if (progress) {
-    ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 200);
-    ro.progress = [&sc](const sim::RunProgress& p) {
-      std::fprintf(stderr, "\rformsim run: %s seed %llu: tick %lld/%lld (%3.0f%%)", sc.name.c_str(),
-                   static_cast<unsigned long long>(sc.seed), static_cast<long long>(p.tick), static_cast<long long>(p.ticks),
-                   100.0 * static_cast<double>(p.tick) / static_cast<double>(p.ticks));
-      if (p.tick == p.ticks) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
-  }
+  auto progress = std::make_shared<Progress>(sc.name + " seed " + std::to_string(sc.seed), quiet);
+  ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 1000);
+  ro.progress = [&sc, progress](const sim::RunProgress& p) { progress->ticks(p.tick, p.ticks, sc.step_s); };
   const sim::RunResult r = sim::run_inprocess(sc, dir, ro);
   sim::RunInfo info;
   info.wall_s = r.wall_s;
@@ -156,19 +156,29 @@ nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool pro
 }
 
 void run(RunOptions o) {
-  sim::Scenario sc = load(o.scenario);
+  std::vector<sim::ScenarioOverride> overrides;
+  for (const std::string& t : o.sets) overrides.push_back(parse_override(t, "--set"));
+  sim::MonteCarloPlan plan;
+  plan.scenario_file = o.scenario;
+  plan.overrides = overrides;
+  if (!o.sweep.empty()) parse_sweep(o.sweep, plan);
+  if (!o.shard.empty()) parse_shard(o.shard, plan);
+  const bool many = o.monte_carlo > 0 || !o.sweep.empty() || !o.shard.empty();
+  if (!o.inprocess && (many || !overrides.empty()))
+    throw std::invalid_argument("--monte-carlo, --sweep, --shard and --set: need --inprocess");
+  sim::Scenario sc = load(o.scenario, overrides);
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
   if (!o.inprocess && !sc.coordinator)
     throw std::invalid_argument(o.scenario + " has no [coordinator]: run it with --inprocess (one process), or add a "
                                 "[coordinator] table to run it as a formation, one process per vehicle over DDS");
   if (o.out.empty() && o.inprocess) throw std::invalid_argument("--out: required with --inprocess");
   try {
-    sim::check_telemetry_budget(sc, o.monte_carlo > 0 ? static_cast<std::uint64_t>(o.monte_carlo) : 1, o.max_telemetry_gb);
+    const std::uint64_t values = plan.sweep_key.empty() ? 1 : plan.sweep_values.size();
+    sim::check_telemetry_budget(sc, values * (o.monte_carlo > 0 ? static_cast<std::uint64_t>(o.monte_carlo) : 1), o.max_telemetry_gb);
   } catch (const sim::ScenarioError& e) {
     throw std::invalid_argument(e.what());
   }
   if (o.out.empty()) o.out = (fs::path("out") / sc.name).string();
-  const bool tty = isatty(STDERR_FILENO) == 1;
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) throw std::runtime_error(o.out + ": cannot create the output directory (" + ec.message() + ")");
@@ -176,37 +186,28 @@ void run(RunOptions o) {
   if (!o.inprocess) {  // one process per vehicle plus the coordinator, over DDS
     if (o.monte_carlo > 0) throw std::invalid_argument("--monte-carlo: needs --inprocess");
     o.launcher.max_telemetry_gb = o.max_telemetry_gb;
-    const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, tty);
+    const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, isatty(STDERR_FILENO) == 1);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
     std::printf("outputs: %s/ (summary.json, telemetry/, plots/, logs/, stats/)\n", o.out.c_str());
     return;
   }
-  if (o.monte_carlo <= 0) {
-    const nlohmann::json s = run_one(sc, o.out, tty);
+  if (!many) {
+    const nlohmann::json s = run_one(sc, o.out, o.launcher.quiet);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
     return;
   }
-  std::vector<nlohmann::json> runs;
-  const std::uint64_t first = sc.seed;
-  for (int i = 0; i < o.monte_carlo; ++i) {
-    sc.seed = first + static_cast<std::uint64_t>(i);
-    const std::string dir = (fs::path(o.out) / ("seed-" + std::to_string(sc.seed))).string();
-    runs.push_back(run_one(sc, dir, tty));
-    if (i == 0 && !o.no_plots) run_plots(o, dir);
+  plan.first_seed = sc.seed;
+  plan.seeds = std::max(1, o.monte_carlo);
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  try {
+    run_monte_carlo(plan, o.out, jobs, o.launcher.quiet);
+  } catch (const sim::ScenarioError& e) {  // a sweep value the reader refuses
+    throw std::invalid_argument(e.what());
   }
-  nlohmann::json all;
-  all["scenario"] = sc.name;
-  all["seeds"] = nlohmann::json::array();
-  for (int i = 0; i < o.monte_carlo; ++i) all["seeds"].push_back(first + static_cast<std::uint64_t>(i));
-  all["runs"] = runs;
-  all["monte_carlo"] = sim::monte_carlo_statistics(runs);
-  sim::write_summary(o.out, all);
-  std::printf("%s: Monte Carlo over %d seeds (%llu ... %llu); per-seed runs in %s/seed-<N>/\n", sc.name.c_str(),
-              o.monte_carlo, static_cast<unsigned long long>(first),
-              static_cast<unsigned long long>(first + static_cast<std::uint64_t>(o.monte_carlo) - 1), o.out.c_str());
-  std::fputs(sim::monte_carlo_table(all["monte_carlo"]).c_str(), stdout);
+  const std::vector<sim::MonteCarloCase> mine = sim::shard_cases(plan);
+  if (!o.no_plots && !mine.empty()) run_plots(o, (fs::path(o.out) / mine.front().dir).string());
 }
 
 }  // namespace
@@ -218,8 +219,16 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--inprocess", o->inprocess, "Run every vehicle and the coordinator in this process (default: one process each, over DDS)");
   cmd->add_option("--out", o->out, "Output directory: telemetry/, summary.json, plots/ (required with --inprocess; else default out/<scenario name>)");
   cmd->add_option("--seed", o->seed, "Override the scenario's seed")->transform(cli::decimal_range(0, INT64_MAX));
-  cmd->add_option("--monte-carlo", o->monte_carlo, "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean and spread")
+  cmd->add_option("--monte-carlo", o->monte_carlo,
+                  "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean, sigma, percentiles, worst seed")
       ->transform(cli::decimal_range(1, 100000));
+  cmd->add_option("--jobs,-j", o->jobs, "Runs at once for --monte-carlo/--sweep (default: the cores); hashes do not depend on it")
+      ->transform(cli::decimal_range(1, 1024));
+  cmd->add_option("--set", o->sets, "KEY=VALUE: override a scenario key (TOML dotted path, vehicle.<id>.…), checked like the file")
+      ->take_all()->allow_extra_args(false);
+  cmd->add_option("--sweep", o->sweep, "KEY=v1,v2,...: the Monte-Carlo set once per value, one table (OUT/sweep-<i>/seed-<N>/)");
+  cmd->add_option("--shard", o->shard, "I/N: run only the I-th of N disjoint parts of the set or sweep ('formsim merge' joins them)");
+
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
                   "Refuse a run whose telemetry could exceed this many GB (an upper bound computed before the first tick)")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -233,6 +242,8 @@ void add_run_command(CLI::App& app) {
       "  formsim run scenarios/formation-converse.toml          (coordinator + 3 vehicle processes over DDS)\n"
       "  formsim run scenarios/mekf-vectors.toml --inprocess --out out/mekf\n"
       "  formsim run scenarios/observer-qmethod.toml --inprocess --out out/qm --monte-carlo 10 --no-plots\n"
+      "  formsim run scenarios/mekf-fast-variable-q.toml --inprocess --out out/q --monte-carlo 8 \\\n"
+      "      --sweep vehicle.1.estimator.process_noise=variable,constant --no-plots\n"
       "Exit status: 0 ok, 2 bad input (missing file, bad scenario: one line naming file:line, key and problem).");
   cmd->callback([o] { run(*o); });
 }
