@@ -62,10 +62,11 @@ void parse_shard(const std::string& text, sim::MonteCarloPlan& plan) {
   plan.shard_count = static_cast<int>(n);
 }
 
-nlohmann::json run_monte_carlo(const sim::MonteCarloPlan& plan, const std::string& out_dir, int jobs, bool quiet) {
+nlohmann::json run_monte_carlo(const sim::MonteCarloPlan& plan, const std::string& out_dir, int jobs, bool quiet,
+                               double interval_s) {
   const std::vector<sim::MonteCarloCase> cases = sim::shard_cases(plan);
   const sim::Scenario first = sim::plan_scenario(plan, 0);
-  Progress progress(first.name + ":", quiet);
+  Progress progress(first.name + ":", quiet, interval_s);
   std::vector<nlohmann::json> runs = sim::run_cases(plan, cases, out_dir, jobs, [&](const sim::CaseDone& d) {
     progress.runs(d.done, d.total, d.which->dir + " " + (*d.summary)["telemetry_sha256"].get<std::string>().substr(0, 16));
   });

@@ -22,7 +22,8 @@ void parse_shard(const std::string& text, sim::MonteCarloPlan& plan);
 
 // Runs the plan's shard into OUT with `jobs` threads, writes OUT/summary.json and prints the table
 // (or, for a shard, what `formsim merge` needs). Returns the summary.
-nlohmann::json run_monte_carlo(const sim::MonteCarloPlan& plan, const std::string& out_dir, int jobs, bool quiet);
+nlohmann::json run_monte_carlo(const sim::MonteCarloPlan& plan, const std::string& out_dir, int jobs, bool quiet,
+                               double interval_s);
 
 // `formsim merge DIR... --out OUT`
 void add_merge_command(CLI::App& app);

@@ -50,6 +50,7 @@ struct RunOptions {
   std::vector<std::string> sets;  // --set KEY=VALUE
   std::string sweep;              // --sweep KEY=v1,v2
   std::string shard;              // --shard I/N
+  double progress_interval_s = 5.0;
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;
   bool no_plots = false;
   std::string python;       // empty: from plot_run.python (data_file), else python3
@@ -142,10 +143,10 @@ void print_summary(const nlohmann::json& s) {
 }
 
 // One run into `dir`: telemetry, summary.json.
-nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool quiet) {
+nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool quiet, double interval_s) {
   sim::RunOptions ro;
-  auto progress = std::make_shared<Progress>(sc.name + " seed " + std::to_string(sc.seed), quiet);
-  ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 1000);
+  auto progress = std::make_shared<Progress>(sc.name + " seed " + std::to_string(sc.seed), quiet, interval_s);
+  ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 200);
   ro.progress = [&sc, progress](const sim::RunProgress& p) { progress->ticks(p.tick, p.ticks, sc.step_s); };
   const sim::RunResult r = sim::run_inprocess(sc, dir, ro);
   sim::RunInfo info;
@@ -193,7 +194,7 @@ void run(RunOptions o) {
     return;
   }
   if (!many) {
-    const nlohmann::json s = run_one(sc, o.out, o.launcher.quiet);
+    const nlohmann::json s = run_one(sc, o.out, o.launcher.quiet, o.progress_interval_s);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
     return;
@@ -202,7 +203,7 @@ void run(RunOptions o) {
   plan.seeds = std::max(1, o.monte_carlo);
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
-    run_monte_carlo(plan, o.out, jobs, o.launcher.quiet);
+    run_monte_carlo(plan, o.out, jobs, o.launcher.quiet, o.progress_interval_s);
   } catch (const sim::ScenarioError& e) {  // a sweep value the reader refuses
     throw std::invalid_argument(e.what());
   }
@@ -227,6 +228,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--set", o->sets, "KEY=VALUE: override a scenario key (TOML dotted path, vehicle.<id>.…), checked like the file")
       ->take_all()->allow_extra_args(false);
   cmd->add_option("--sweep", o->sweep, "KEY=v1,v2,...: the Monte-Carlo set once per value, one table (OUT/sweep-<i>/seed-<N>/)");
+  cmd->add_option("--progress-interval", o->progress_interval_s,
+                  "Seconds between progress lines when stdout is not a terminal (-q: none)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--shard", o->shard, "I/N: run only the I-th of N disjoint parts of the set or sweep ('formsim merge' joins them)");
 
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,
