@@ -6,6 +6,8 @@ add_executable(formsim
   run_command.cpp
   summarize_command.cpp
   pki_command.cpp
+  monte_carlo_run.cpp
+  progress.cpp
   launcher.cpp)
 target_include_directories(formsim PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(formsim PRIVATE formsim::environment formsim::sim formsim_security formsim_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
