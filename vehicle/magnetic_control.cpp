@@ -41,4 +41,8 @@ Vec3 bdot_dipole(const Vec3& b_now_t, const Vec3& b_before_t, double dt_s, doubl
   return -gain * (b_now_t - b_before_t) / dt_s;
 }
 
+Vec3 bdot_dipole_from_rate(const Vec3& b_body_t, const Vec3& w_body_rad_s, double gain) {
+  return gain * w_body_rad_s.cross(b_body_t);
+}
+
 }  // namespace formsim::vehicle

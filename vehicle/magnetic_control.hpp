@@ -52,7 +52,11 @@ Vec3 saturate_dipole(const Vec3& m_a_m2, const MagnetorquerParams& params);
 Vec3 cross_product_dipole(const Vec3& b_body_t, const Vec3& wheel_momentum_body_nms, const Vec3& reference_momentum_body_nms,
                           double gain_1_s);
 
-// B-dot: m = −k (b_k − b_{k−1}) / Δt.
+// B-dot: m = −k (b_k − b_{k−1}) / Δt. It damps the rate relative to the field, whose direction
+// turns at one to two orbital rates along the orbit: that is where it leaves the body.
 Vec3 bdot_dipole(const Vec3& b_now_t, const Vec3& b_before_t, double dt_s, double gain);
+// Gyro-aided B-dot (Avanzini & Giulietti 2012): Ḃ estimated as the part due to the body's own
+// rotation, −ω × b, so m = k ω × b damps the inertial rate (down to the gyro's noise).
+Vec3 bdot_dipole_from_rate(const Vec3& b_body_t, const Vec3& w_body_rad_s, double gain);
 
 }  // namespace formsim::vehicle
