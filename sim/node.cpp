@@ -152,6 +152,7 @@ struct VehicleNode::Impl {
   std::uint64_t seed;
   bool in_formation;
   SunEphemeris sun;
+  environment::TimeScales epoch;  // of the scenario (Moon model)
   vehicle::VehiclePlant plant;
   vehicle::SensorReadings readings;
   vehicle::PlantEnvironment env;
@@ -211,6 +212,7 @@ VehicleNode::Impl::Impl(const Scenario& sc, const VehicleSpec& v)
       seed(sc.seed),
       in_formation(sc.coordinator.has_value()),
       sun(sc),
+      epoch(environment::time_scales_from_utc(sc.epoch_utc)),
       plant(plant_params(sc, v)),
       wheels(plant.wheel_count()),
       active(v.estimator.attitude),
@@ -407,6 +409,9 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
                         "estimator", "estimator_health", "controller_mode", "target_kind", "reference_error_deg",
                         "gain_updates", "sun_valid", "earth_valid", "star_tracker_valid", "los_count"})
     c.emplace_back(s);
+  if (spec.plant.star_tracker.has_exclusions()) {
+    for (const char* s : {"st_sun_angle_deg", "st_earth_limb_angle_deg", "st_moon_angle_deg"}) c.emplace_back(s);
+  }
   if (spec.orbit_telemetry) {
     for (const char* a : {"x", "y", "z"}) c.push_back(std::string("r_eci_") + a + "_m");
     for (VehicleId o : spec.separation_to) c.push_back("separation_" + std::to_string(o) + "_m");
@@ -472,6 +477,7 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   const Vec3 drift_true = m.spec.plant.gyro.constant_bias_rad_s + m.plant.gyro_random_walk_rad_s();
 
   m.env.r_sun_eci_m = r_sun;
+  if (m.spec.plant.star_tracker.moon_exclusion_rad > 0.0) m.env.r_moon_eci_m = moon_position_eci_m(m.epoch, t);
   m.env.beacons.resize(in.beacons.size());
   for (std::size_t i = 0; i < in.beacons.size(); ++i)
     m.env.beacons[i] = vehicle::BeaconTarget{in.beacons[i].vehicle_id, vec(in.beacons[i].r_eci_m)};
@@ -624,6 +630,13 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   row.push_back(earth_valid ? 1.0 : 0.0);
   row.push_back(st_valid ? 1.0 : 0.0);
   row.push_back(static_cast<double>(rep.los.size()));
+  if (m.spec.plant.star_tracker.has_exclusions()) {  // opt-in: the truth angles of the exclusion cones
+    const vehicle::StarTrackerExclusion e =
+        vehicle::star_tracker_exclusion(m.spec.plant.star_tracker, x.q_body_eci, x.r_eci_m, r_sun, m.env.r_moon_eci_m);
+    row.push_back(e.sun_angle_rad * kRadToDeg);
+    row.push_back(e.earth_limb_angle_rad * kRadToDeg);
+    row.push_back(e.moon_angle_rad * kRadToDeg);
+  }
   if (m.spec.orbit_telemetry) append_orbit_telemetry(row, m.spec, x.r_eci_m, in.beacons);
   if (m.csv) m.csv->row(row);
 

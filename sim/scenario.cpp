@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include "environment/constants.hpp"
+#include "environment/moon.hpp"
 #include "environment/orbit.hpp"
 #include "environment/relative_orbit.hpp"
 #include "environment/sun.hpp"
@@ -191,6 +193,14 @@ void read_sensors(const TableReader& v, vehicle::PlantParams& p) {
   if (auto t = s->table("star_tracker")) {
     suite.star_tracker = t->boolean("enabled", true);
     p.star_tracker.sigma_total_rad = positive(*t, "sigma_deg", p.star_tracker.sigma_total_rad / kDeg) * kDeg;
+    p.star_tracker.boresight_body = read_vec3(*t, "boresight_body", p.star_tracker.boresight_body);
+    if (!(p.star_tracker.boresight_body.norm() > 0.0)) t->fail("boresight_body", "must be a non-zero vector");
+    for (const auto& [key, angle] : {std::pair<const char*, double*>{"sun_exclusion_deg", &p.star_tracker.sun_exclusion_rad},
+                                     std::pair<const char*, double*>{"earth_exclusion_deg", &p.star_tracker.earth_exclusion_rad},
+                                     std::pair<const char*, double*>{"moon_exclusion_deg", &p.star_tracker.moon_exclusion_rad}}) {
+      *angle = non_negative(*t, key, 0.0) * kDeg;
+      if (*angle >= 179.0 * kDeg) t->fail(key, "must be below 179°");
+    }
     t->reject_unknown_keys();
   }
   if (auto t = s->table("gyro")) {
@@ -675,6 +685,10 @@ SunEphemeris::SunEphemeris(const Scenario& scenario)
     const environment::TimeScales eq = environment::time_scales_from_utc(scenario.sun_equinox_utc);
     equinox_offset_s_ = environment::seconds_between(epoch_.jd_tt, eq.jd_tt);
   }
+}
+
+vehicle::Vec3 moon_position_eci_m(const environment::TimeScales& epoch, double t_s) {
+  return environment::moon_precise_gcrs_m(environment::add_seconds(epoch.jd_tt, t_s));
 }
 
 vehicle::Vec3 SunEphemeris::position_eci_m(double t_s) const {

@@ -138,6 +138,10 @@ struct Scenario {
   std::vector<VehicleId> vehicle_ids() const;
 };
 
+// The Moon (ERFA-based precise model, GCRS taken as ECI, m) at t seconds after the epoch, for the
+// star tracker's Moon exclusion cone.
+vehicle::Vec3 moon_position_eci_m(const environment::TimeScales& epoch, double t_s);
+
 // Throws ScenarioError (sim/toml_reader.hpp) naming file, line, key and problem.
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& text, const std::string& name);

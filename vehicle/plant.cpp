@@ -69,7 +69,11 @@ void VehiclePlant::sense(const PlantEnvironment& env, SensorReadings& out) {
     out.sun = sun_.measure(q, to_sun, sunlit(env.r_sun_eci_m));
   }
   if (p_.sensors.horizon_sensor) out.earth = horizon_.measure(q, x_.r_eci_m, x_.w_body_rad_s);
-  if (p_.sensors.star_tracker) out.star_tracker = star_tracker_.measure(q);
+  if (p_.sensors.star_tracker) {
+    const bool blinded = p_.star_tracker.has_exclusions() &&
+                         star_tracker_exclusion(p_.star_tracker, q, x_.r_eci_m, env.r_sun_eci_m, env.r_moon_eci_m).blinded;
+    out.star_tracker = star_tracker_.measure(q, blinded);
+  }
   if (p_.sensors.gyro) out.gyro = gyro_.measure(x_.w_body_rad_s);
   if (p_.sensors.gps) out.gps = gps_.measure(x_.r_eci_m);
   if (p_.sensors.beacon_sensor) {

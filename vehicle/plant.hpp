@@ -17,6 +17,7 @@
 // step() takes no environment: the modelled disturbances (gravity gradient, a constant torque) need
 // only the truth; a radiation-pressure or drag model would add the Sun/atmosphere input there.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "environment/constants.hpp"
@@ -78,6 +79,8 @@ struct AppliedActuation {
 struct PlantEnvironment {
   Vec3 r_sun_eci_m = Vec3(environment::kAstronomicalUnitM, 0.0, 0.0);  // §VIII: 21 March, Sun on ECI x
   std::vector<BeaconTarget> beacons;                    // other vehicles, ascending vehicle id
+  // Moon (ECI, m) for the star tracker's Moon cone; NaN: no Moon model (the cone is not applied).
+  Vec3 r_moon_eci_m = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 class VehiclePlant {

@@ -1,8 +1,10 @@
 #include "vehicle/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace formsim::vehicle {
 
@@ -97,6 +99,11 @@ VectorReading HorizonSensor::measure(const Quaternion& q_body_eci, const Vec3& r
 StarTracker::StarTracker(const StarTrackerParams& params, Rng rng) : p_(params), rng_(rng) {
   require(std::isfinite(p_.sigma_total_rad) && p_.sigma_total_rad >= 0.0, "StarTrackerParams.sigma_total_rad",
           "must be >= 0");
+  require(p_.boresight_body.allFinite() && p_.boresight_body.norm() > 0.0, "StarTrackerParams.boresight_body",
+          "must be a non-zero vector");
+  for (const auto& [v, name] : {std::pair{p_.sun_exclusion_rad, "sun_exclusion_rad"}, std::pair{p_.earth_exclusion_rad, "earth_exclusion_rad"},
+                                std::pair{p_.moon_exclusion_rad, "moon_exclusion_rad"}})
+    require(v >= 0.0 && v < 3.14159, std::string("StarTrackerParams.") + name, "must be in [0, π)");
   sigma_axis_ = p_.sigma_total_rad / std::sqrt(3.0);
 }
 
@@ -109,6 +116,29 @@ StarTrackerReading StarTracker::measure(const Quaternion& q_body_eci) {
   r.q_body_eci = compose(small_angle_quaternion(Vec3(ax, ay, az)), q_body_eci).normalized();  // eq. 2
   r.sigma_per_axis_rad = sigma_axis_;
   return r;
+}
+
+StarTrackerReading StarTracker::measure(const Quaternion& q_body_eci, bool blinded) {
+  StarTrackerReading r = measure(q_body_eci);
+  if (blinded) r = StarTrackerReading{};
+  return r;
+}
+
+StarTrackerExclusion star_tracker_exclusion(const StarTrackerParams& p, const Quaternion& q_body_eci, const Vec3& r_eci_m,
+                                            const Vec3& r_sun_eci_m, const Vec3& r_moon_eci_m) {
+  const Vec3 b_eci = attitude_matrix(q_body_eci).transpose() * p.boresight_body.normalized();
+  const auto angle_to = [&](const Vec3& target_eci) {
+    return std::acos(std::clamp(b_eci.dot((target_eci - r_eci_m).normalized()), -1.0, 1.0));
+  };
+  StarTrackerExclusion e;
+  e.sun_angle_rad = angle_to(r_sun_eci_m);
+  // The Earth's disk has angular radius asin(R⊕/r): the limb is that much closer than the centre.
+  e.earth_limb_angle_rad = angle_to(Vec3::Zero()) - std::asin(std::min(1.0, environment::kEarthEquatorialRadiusM / r_eci_m.norm()));
+  e.moon_angle_rad = r_moon_eci_m.allFinite() ? angle_to(r_moon_eci_m) : std::nan("");
+  e.blinded = (p.sun_exclusion_rad > 0.0 && e.sun_angle_rad < p.sun_exclusion_rad) ||
+              (p.earth_exclusion_rad > 0.0 && e.earth_limb_angle_rad < p.earth_exclusion_rad) ||
+              (p.moon_exclusion_rad > 0.0 && r_moon_eci_m.allFinite() && e.moon_angle_rad < p.moon_exclusion_rad);
+  return e;
 }
 
 // ---- Gyro ----

@@ -78,12 +78,33 @@ class HorizonSensor {
 // isotropic, so the tracker's mounting does not matter. Draws, in order: a_x, a_y, a_z.
 struct StarTrackerParams {
   double sigma_total_rad = 0.0485 * environment::kDegToRad;  // σ_ST, RMS of the total angle (Table 3)
+  // Exclusion cones (0: off, the seed's tracker is never blinded): the reading is invalid while the
+  // angle from the boresight to the Sun, to the Earth's limb (negative: inside the disk) or to the
+  // Moon is below the cone's half angle.
+  Vec3 boresight_body = Vec3::UnitZ();
+  double sun_exclusion_rad = 0.0;
+  double earth_exclusion_rad = 0.0;
+  double moon_exclusion_rad = 0.0;
+  bool has_exclusions() const { return sun_exclusion_rad > 0.0 || earth_exclusion_rad > 0.0 || moon_exclusion_rad > 0.0; }
 };
+
+// Angles from the boresight (rad) and the verdict; NaN for a body not given.
+struct StarTrackerExclusion {
+  double sun_angle_rad = 0.0;
+  double earth_limb_angle_rad = 0.0;
+  double moon_angle_rad = 0.0;
+  bool blinded = false;
+};
+// r_moon_eci_m may be non-finite (no Moon model): the Moon cone is then not applied.
+StarTrackerExclusion star_tracker_exclusion(const StarTrackerParams& p, const Quaternion& q_body_eci, const Vec3& r_eci_m,
+                                            const Vec3& r_sun_eci_m, const Vec3& r_moon_eci_m);
 
 class StarTracker {
  public:
   StarTracker(const StarTrackerParams& params, Rng rng);
   StarTrackerReading measure(const Quaternion& q_body_eci);
+  // The same draws; invalid when blinded (an exclusion cone).
+  StarTrackerReading measure(const Quaternion& q_body_eci, bool blinded);
   double sigma_per_axis_rad() const { return sigma_axis_; }
 
  private:
