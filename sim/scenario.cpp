@@ -179,6 +179,8 @@ void read_sensors(const TableReader& v, vehicle::PlantParams& p) {
     suite.sun_sensor = t->boolean("enabled", true);
     p.sun_sensor.sigma_rad = positive(*t, "sigma_deg", p.sun_sensor.sigma_rad / kDeg) * kDeg;
     p.sun_sensor.half_fov_rad = positive(*t, "half_fov_deg", p.sun_sensor.half_fov_rad / kDeg) * kDeg;
+    p.sun_sensor.albedo = non_negative(*t, "albedo", 0.0);
+    if (p.sun_sensor.albedo > 1.0) t->fail("albedo", "must be in [0, 1] (the Earth's mean is about 0.3)");
     p.sun_sensor.mounting = read_mounting(*t);
     t->reject_unknown_keys();
   }

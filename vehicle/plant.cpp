@@ -65,7 +65,8 @@ void VehiclePlant::sense(const PlantEnvironment& env, SensorReadings& out) {
   out.gps = GpsReading{};
   out.wheels.valid = false;
   if (p_.sensors.sun_sensor) {
-    const Vec3 to_sun = (env.r_sun_eci_m - x_.r_eci_m).normalized();
+    const Vec3 to_sun = p_.sun_sensor.albedo > 0.0 ? albedo_biased_sun_direction(x_.r_eci_m, env.r_sun_eci_m, p_.sun_sensor.albedo)
+                                                   : Vec3((env.r_sun_eci_m - x_.r_eci_m).normalized());
     out.sun = sun_.measure(q, to_sun, sunlit(env.r_sun_eci_m));
   }
   if (p_.sensors.horizon_sensor) out.earth = horizon_.measure(q, x_.r_eci_m, x_.w_body_rad_s);

@@ -62,6 +62,7 @@ SunSensor::SunSensor(const SunSensorParams& params, Rng rng) : p_(params), rng_(
   require(std::isfinite(p_.sigma_rad) && p_.sigma_rad >= 0.0, "SunSensorParams.sigma_rad", "must be >= 0");
   require_fov(p_.half_fov_rad, "SunSensorParams.half_fov_rad");
   require_mounting(p_.mounting, "SunSensorParams.mounting.q_sensor_body");
+  require(p_.albedo >= 0.0 && p_.albedo <= 1.0, "SunSensorParams.albedo", "must be in [0, 1]");
   require(p_.shadow == ShadowModel::kCylindrical || p_.shadow == ShadowModel::kConical, "SunSensorParams.shadow",
           "is unknown");
   require(std::isfinite(p_.min_sun_fraction) && p_.min_sun_fraction > 0.0 && p_.min_sun_fraction <= 1.0,
@@ -116,6 +117,17 @@ StarTrackerReading StarTracker::measure(const Quaternion& q_body_eci) {
   r.q_body_eci = compose(small_angle_quaternion(Vec3(ax, ay, az)), q_body_eci).normalized();  // eq. 2
   r.sigma_per_axis_rad = sigma_axis_;
   return r;
+}
+
+double earth_albedo_ratio(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo) {
+  const double rr = environment::kEarthEquatorialRadiusM / r_eci_m.norm();
+  const double cos_psi = r_sun_eci_m.normalized().dot(r_eci_m.normalized());
+  return albedo * rr * rr * 0.5 * (1.0 + cos_psi);
+}
+
+Vec3 albedo_biased_sun_direction(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo) {
+  const Vec3 s = (r_sun_eci_m - r_eci_m).normalized();
+  return (s + earth_albedo_ratio(r_eci_m, r_sun_eci_m, albedo) * (-r_eci_m.normalized())).normalized();
 }
 
 StarTrackerReading StarTracker::measure(const Quaternion& q_body_eci, bool blinded) {

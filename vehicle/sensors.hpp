@@ -27,7 +27,18 @@ struct SunSensorParams {
   Mounting mounting;
   ShadowModel shadow = ShadowModel::kCylindrical;
   double min_sun_fraction = 0.5;                    // kConical only
+  double albedo = 0.0;                              // Earth's mean albedo (0: off; ≈ 0.3), earth_albedo_ratio
 };
+
+// Earth albedo seen by a sun sensor (first-order model: a uniform Lambertian Earth of albedo a).
+// Irradiance of the Earth relative to the direct Sun at the vehicle:
+//   f = a (R⊕/r)² (1 + cos ψ)/2,  ψ the angle between Earth→Sun and Earth→vehicle,
+// (the (R⊕/r)² solid-angle factor and the lit fraction of the visible disk, Lambert phase taken
+// linear), and a sensor that sums the light measures the direction of ŝ + f ê, ê toward the Earth.
+// Above the subsolar point f = a (R⊕/r)², over the night side 0. (Bhanderi's albedo model
+// resolves the reflectivity map; this keeps its order of magnitude.)
+double earth_albedo_ratio(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo);
+Vec3 albedo_biased_sun_direction(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo);
 
 class SunSensor {
  public:

@@ -334,6 +334,36 @@ TEST(Figures, FormationOneOrbitHoldsTheTriangleForAWholeOrbit) {
   EXPECT_GT(smallest, 50.0);  // an equilateral triangle distorted by the eccentricity (57.5° seen)
 }
 
+TEST(Figures, StarTrackerBlindedExactlyInsideItsConesAndTheMekfRidesThrough) {
+  // mekf-startracker-blinded.toml: the boresight sweeps through the Sun at 0.5°/s. The reading is
+  // invalid exactly on the ticks whose true angle is inside a cone (30° Sun, 20° Earth limb, 10°
+  // Moon): 120 s = 1200 ticks around t = 180 s. The MEKF keeps the gyro, Sun and Earth: its error
+  // RMS over the blind interval stays within 1.5× of the RMS before it (0.0034° both, seed 1).
+  run("mekf-startracker-blinded");
+  const CsvTable t = read_csv((fs::path(out_dir("mekf-startracker-blinded", 1)) / "telemetry" / "vehicle-1.csv").string());
+  const std::vector<double> time = t.column("t_s"), valid = t.column("star_tracker_valid"), err = t.column("att_est_error_deg");
+  const std::vector<double> sun = t.column("st_sun_angle_deg"), earth = t.column("st_earth_limb_angle_deg"),
+                            moon = t.column("st_moon_angle_deg");
+  int blind = 0;
+  double before = 0.0, during = 0.0;
+  int n_before = 0, n_during = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const bool inside = sun[i] < 30.0 || earth[i] < 20.0 || moon[i] < 10.0;
+    ASSERT_EQ(valid[i], inside ? 0.0 : 1.0) << "t = " << time[i];
+    blind += inside ? 1 : 0;
+    if (inside) {
+      during += err[i] * err[i];
+      ++n_during;
+    } else if (time[i] >= 50.0 && time[i] < 120.0) {
+      before += err[i] * err[i];
+      ++n_before;
+    }
+  }
+  EXPECT_EQ(blind, 1200);
+  ASSERT_GT(n_before, 0);
+  EXPECT_LT(std::sqrt(during / n_during), 1.5 * std::sqrt(before / n_before));
+}
+
 TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst) {
   // §VIII (Figs. 16-18): the converse strategy aligns the group first; the strategies that make the
   // deputies wait for or follow the chief are the slowest. Paired per seed: formation-converse.toml

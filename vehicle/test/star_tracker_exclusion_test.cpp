@@ -58,5 +58,24 @@ TEST(StarTrackerExclusion, BlindedReadingIsInvalidAndTheStreamUnchanged) {
   EXPECT_THROW(StarTracker(bad, Rng(1)), std::invalid_argument);
 }
 
+TEST(SunSensorAlbedo, LambertianEarthClosedForms) {
+  // Above the subsolar point at r = 2 R⊕: f = a (R⊕/r)² = 0.3/4 = 0.075, toward the Earth, i.e.
+  // opposite the Sun: the measured direction stays on the Sun (it is shortened, not turned). At
+  // the terminator (ψ = 90°) f = a/8 and the Earth is 90° from the Sun: the direction turns by
+  // atan(f) = 2.15°. Over the night side f = 0.
+  const double r = 2.0 * environment::kEarthEquatorialRadiusM;
+  const Vec3 sun = 1.5e11 * Vec3::UnitX();
+  EXPECT_NEAR(earth_albedo_ratio(Vec3(r, 0, 0), sun, 0.3), 0.075, 1e-12);
+  EXPECT_NEAR(earth_albedo_ratio(Vec3(-r, 0, 0), sun, 0.3), 0.0, 1e-12);
+  EXPECT_NEAR(earth_albedo_ratio(Vec3(0, r, 0), sun, 0.3), 0.0375, 1e-12);
+  const Vec3 biased = albedo_biased_sun_direction(Vec3(0, r, 0), sun, 0.3);
+  const Vec3 direct = (sun - Vec3(0, r, 0)).normalized();
+  EXPECT_NEAR(std::acos(biased.dot(direct)), std::atan(0.0375 * std::sqrt(1.0 - direct.y() * direct.y()) /
+                                                       (1.0 - 0.0375 * direct.dot(Vec3(0, 1, 0)))),
+              1e-9);
+  EXPECT_NEAR(std::acos(biased.dot(direct)) / kDeg, 2.15, 0.01);
+  EXPECT_EQ(albedo_biased_sun_direction(Vec3(0, r, 0), sun, 0.0), direct);
+}
+
 }  // namespace
 }  // namespace formsim::vehicle
