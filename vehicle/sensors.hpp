@@ -27,7 +27,18 @@ struct SunSensorParams {
   Mounting mounting;
   ShadowModel shadow = ShadowModel::kCylindrical;
   double min_sun_fraction = 0.5;                    // kConical only
+  double albedo = 0.0;                              // Earth's mean albedo (0: off; ≈ 0.3), earth_albedo_ratio
 };
+
+// Earth albedo seen by a sun sensor (first-order model: a uniform Lambertian Earth of albedo a).
+// Irradiance of the Earth relative to the direct Sun at the vehicle:
+//   f = a (R⊕/r)² (1 + cos ψ)/2,  ψ the angle between Earth→Sun and Earth→vehicle,
+// (the (R⊕/r)² solid-angle factor and the lit fraction of the visible disk, Lambert phase taken
+// linear), and a sensor that sums the light measures the direction of ŝ + f ê, ê toward the Earth.
+// Above the subsolar point f = a (R⊕/r)², over the night side 0. (Bhanderi's albedo model
+// resolves the reflectivity map; this keeps its order of magnitude.)
+double earth_albedo_ratio(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo);
+Vec3 albedo_biased_sun_direction(const Vec3& r_eci_m, const Vec3& r_sun_eci_m, double albedo);
 
 class SunSensor {
  public:
@@ -78,12 +89,33 @@ class HorizonSensor {
 // isotropic, so the tracker's mounting does not matter. Draws, in order: a_x, a_y, a_z.
 struct StarTrackerParams {
   double sigma_total_rad = 0.0485 * environment::kDegToRad;  // σ_ST, RMS of the total angle (Table 3)
+  // Exclusion cones (0: off, the seed's tracker is never blinded): the reading is invalid while the
+  // angle from the boresight to the Sun, to the Earth's limb (negative: inside the disk) or to the
+  // Moon is below the cone's half angle.
+  Vec3 boresight_body = Vec3::UnitZ();
+  double sun_exclusion_rad = 0.0;
+  double earth_exclusion_rad = 0.0;
+  double moon_exclusion_rad = 0.0;
+  bool has_exclusions() const { return sun_exclusion_rad > 0.0 || earth_exclusion_rad > 0.0 || moon_exclusion_rad > 0.0; }
 };
+
+// Angles from the boresight (rad) and the verdict; NaN for a body not given.
+struct StarTrackerExclusion {
+  double sun_angle_rad = 0.0;
+  double earth_limb_angle_rad = 0.0;
+  double moon_angle_rad = 0.0;
+  bool blinded = false;
+};
+// r_moon_eci_m may be non-finite (no Moon model): the Moon cone is then not applied.
+StarTrackerExclusion star_tracker_exclusion(const StarTrackerParams& p, const Quaternion& q_body_eci, const Vec3& r_eci_m,
+                                            const Vec3& r_sun_eci_m, const Vec3& r_moon_eci_m);
 
 class StarTracker {
  public:
   StarTracker(const StarTrackerParams& params, Rng rng);
   StarTrackerReading measure(const Quaternion& q_body_eci);
+  // The same draws; invalid when blinded (an exclusion cone).
+  StarTrackerReading measure(const Quaternion& q_body_eci, bool blinded);
   double sigma_per_axis_rad() const { return sigma_axis_; }
 
  private:
