@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "sim/dispersions.hpp"
 #include "sim/runner.hpp"
 #include "sim/summary.hpp"
 #include "sim/toml_reader.hpp"
@@ -47,13 +48,16 @@ Scenario plan_scenario(const MonteCarloPlan& plan, std::size_t value) {
 namespace {
 
 nlohmann::json run_case(const Scenario& base, const MonteCarloPlan& plan, const MonteCarloCase& c, const std::string& out_dir) {
-  Scenario sc = base;
-  sc.seed = c.seed;
+  Scenario seeded = base;
+  seeded.seed = c.seed;
+  nlohmann::json drawn;
+  const Scenario sc = disperse(seeded, drawn);
   const std::string dir = (std::filesystem::path(out_dir) / c.dir).string();
   const RunResult r = run_inprocess(sc, dir);
   RunInfo info;
   info.wall_s = r.wall_s;
   nlohmann::json s = summarize(dir, sc, info);
+  if (!drawn.is_null()) s["dispersions"] = drawn;
   if (!plan.sweep_key.empty()) s["sweep"] = {{"key", plan.sweep_key}, {"value", plan.sweep_values[c.value]}};
   write_summary(dir, s);
   return s;

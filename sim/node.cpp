@@ -193,7 +193,7 @@ struct VehicleNode::Impl {
   }
   vehicle::ControlPlantModel control_model() const {
     vehicle::ControlPlantModel m;
-    m.inertia_kg_m2 = spec.plant.dynamics.inertia_kg_m2;
+    m.inertia_kg_m2 = spec.onboard_inertia_kg_m2.value_or(spec.plant.dynamics.inertia_kg_m2);
     m.wheel_axes_body = spec.plant.dynamics.wheel_axes_body;
     m.wheel_inertia_kg_m2 = spec.plant.dynamics.wheel.inertia_kg_m2;
     return m;

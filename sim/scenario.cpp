@@ -10,6 +10,7 @@
 
 #include "environment/constants.hpp"
 #include "environment/sun.hpp"
+#include "sim/dispersions.hpp"
 #include "sim/toml_reader.hpp"
 #include "vehicle/random.hpp"
 
@@ -596,6 +597,7 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
     if (spec.estimator.attitude == AttitudeEstimator::kRelative && !sc.coordinator)
       v.fail("estimator", "the relative estimator needs a [coordinator] to supply the attitude (§VII)");
   }
+  sc.dispersions = read_dispersions(root);
   root.reject_unknown_keys();
   return sc;
 }

@@ -94,6 +94,9 @@ struct TargetSpec {
 struct VehicleSpec {
   VehicleId id = 1;
   vehicle::PlantParams plant;    // scenario_seed / vehicle_index are set by the node
+  // The inertia the controller's model uses when it differs from the plant's (a dispersed plant,
+  // sim/dispersions.hpp); empty: the plant's.
+  std::optional<vehicle::Mat3> onboard_inertia_kg_m2;
   EstimatorSpec estimator;
   ControllerSpec controller;
   std::vector<TargetSpec> targets;  // ascending start_s; empty: hold the initial attitude
@@ -108,6 +111,17 @@ struct CoordinatorSpec {
 // the lines of sight to at most kMaxLosPerReport = 16 others (sim/node.hpp).
 inline constexpr std::size_t kMaxScenarioVehicles = 256;
 inline constexpr std::size_t kMaxFormationSize = 17;
+
+// [dispersions]: 1σ of what each Monte-Carlo run draws per vehicle (sim/dispersions.hpp); 0 = none.
+struct DispersionSpec {
+  double inertia_percent = 0.0;         // each principal moment J_ii × (1 + σ/100 g)
+  double inertia_product_kg_m2 = 0.0;   // each product term J_ij (i < j) + σ g, kept symmetric
+  double initial_attitude_deg = 0.0;    // true initial attitude rotated by a vector of σ per axis
+  double initial_rate_deg_s = 0.0;      // + σ g per axis on the true initial rate
+  double sensor_noise_percent = 0.0;    // each sensor's noise σ × (1 + σ/100 g), one draw per sensor
+  double thruster_magnitude_percent = 0.0;  // T_max × (1 + σ/100 g)
+  bool any() const;
+};
 
 struct Scenario {
   std::string name;  // file stem unless `name` is given
@@ -126,6 +140,7 @@ struct Scenario {
   double eclipse_min_sun_fraction = 0.5;
   std::vector<VehicleSpec> vehicles;  // ascending unique id
   std::optional<CoordinatorSpec> coordinator;
+  DispersionSpec dispersions;
 
   std::int64_t ticks() const;  // round(duration_s / step_s)
   const VehicleSpec& vehicle(VehicleId id) const;  // throws std::out_of_range

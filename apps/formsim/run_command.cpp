@@ -27,6 +27,7 @@
 #include "apps/formsim/launcher.hpp"
 #include "apps/formsim/monte_carlo_run.hpp"
 #include "apps/formsim/progress.hpp"
+#include "sim/dispersions.hpp"
 #include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
@@ -148,10 +149,13 @@ nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool qui
   auto progress = std::make_shared<Progress>(sc.name + " seed " + std::to_string(sc.seed), quiet, interval_s);
   ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 200);
   ro.progress = [&sc, progress](const sim::RunProgress& p) { progress->ticks(p.tick, p.ticks, sc.step_s); };
-  const sim::RunResult r = sim::run_inprocess(sc, dir, ro);
+  nlohmann::json drawn;
+  const sim::Scenario dispersed = sim::disperse(sc, drawn);
+  const sim::RunResult r = sim::run_inprocess(dispersed, dir, ro);
   sim::RunInfo info;
   info.wall_s = r.wall_s;
-  nlohmann::json s = sim::summarize(dir, sc, info);
+  nlohmann::json s = sim::summarize(dir, dispersed, info);
+  if (!drawn.is_null()) s["dispersions"] = drawn;
   sim::write_summary(dir, s);
   return s;
 }
@@ -168,6 +172,8 @@ void run(RunOptions o) {
   if (!o.inprocess && (many || !overrides.empty()))
     throw std::invalid_argument("--monte-carlo, --sweep, --shard and --set: need --inprocess");
   sim::Scenario sc = load(o.scenario, overrides);
+  if (!o.inprocess && sc.dispersions.any())
+    throw std::invalid_argument(o.scenario + ": [dispersions] are drawn by the in-process runner: run it with --inprocess");
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
   if (!o.inprocess && !sc.coordinator)
     throw std::invalid_argument(o.scenario + " has no [coordinator]: run it with --inprocess (one process), or add a "

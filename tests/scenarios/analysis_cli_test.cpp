@@ -212,3 +212,31 @@ TEST(AnalysisCli, ProgressLinesWhenStdoutIsNotATerminal) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(AnalysisCli, DispersionsDifferPerSeedAreRecordedAndRepeat) {
+  std::vector<std::string> inertias[2];
+  json table;
+  for (int pass = 0; pass < 2; ++pass) {
+    const fs::path dir = work_dir() / ("dispersed-" + std::to_string(pass));
+    // 60 s instead of 600: the draws, not the settling, are under test here.
+    const Result r = run({"run", scenario("pointing-wheels-dispersed"), "--inprocess", "--no-plots", "-q", "--out", dir.string(),
+                          "--monte-carlo", "16", "--set", "duration_s=60", "--set", "steady_state_start_s=30"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(slurp(dir / "summary.json"));
+    for (const json& run : s["runs"]) {
+      ASSERT_TRUE(run.contains("dispersions")) << run.dump();
+      inertias[pass].push_back(run["dispersions"]["1"]["inertia_kg_m2"].dump() + run["dispersions"]["1"]["initial_attitude_rotation_deg"].dump());
+    }
+    table = s["monte_carlo"]["vehicles"]["1"]["pointing_error_rms_deg"];
+    EXPECT_NE(r.out.find("p95"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(inertias[0], inertias[1]);
+  std::vector<std::string> sorted = inertias[0];
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()) - sorted.begin(), 16);
+  for (const char* k : {"p5", "p50", "p95", "p99", "worst_seed"}) EXPECT_TRUE(table.contains(k)) << k;
+}
+
+}  // namespace
