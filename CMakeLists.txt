@@ -73,6 +73,7 @@ add_subdirectory(sim)           # 3½. scenarios, assembly, tick semantics, tele
 add_subdirectory(idl)           # 4a. topic types, generated for both vendors
 add_subdirectory(messaging)     # 4b. vendor-neutral messaging layer with Fast DDS and Cyclone DDS back ends
 add_subdirectory(apps)          # 5. processes: formsim, formsim-probe, formsim-vehicle, formsim-coordinator
+add_subdirectory(python)        # the Python module formsim (pybind11): run, load, env
 if(FORMSIM_BUILD_TESTS)
   add_subdirectory(tests)       # what spans processes
   add_subdirectory(fuzz)        # fuzz targets of the readers and wire decoders (replayed, or fuzzed with clang)
