@@ -21,7 +21,7 @@ install(TARGETS _formsim LIBRARY DESTINATION lib/python3/dist-packages/formsim)
 install(FILES formsim/__init__.py formsim/env.py DESTINATION lib/python3/dist-packages/formsim)
 
 if(FORMSIM_BUILD_TESTS)
-  add_test(NAME python_module COMMAND ${FORMSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_formsim.py
+  add_test(NAME python_module COMMAND ${FORMSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_formsim.py
                                       $<TARGET_FILE:formsim> ${PROJECT_SOURCE_DIR}/scenarios)
   add_test(NAME python_example_sweep COMMAND ${FORMSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/sweep_process_noise.py
                                              --seeds 4 --out ${CMAKE_CURRENT_BINARY_DIR}/example-sweep)

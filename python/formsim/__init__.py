@@ -11,14 +11,18 @@
 
 run() goes through the same C++ functions as `formsim run --inprocess` (the _formsim extension),
 so the numbers are the CLI's bit for bit. Telemetry tables are dicts of NumPy arrays, one per
-column, or pandas DataFrames when pandas is importable.
+column, or pandas DataFrames when pandas is importable (array('d') columns without NumPy).
 """
+import array
 import csv
 import json
 import os
 import tempfile
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:  # an interpreter without NumPy (e.g. not Debian's): columns as array('d')
+    np = None
 
 from . import _formsim
 from . import env
@@ -41,10 +45,17 @@ class Run:
 
 
 def _read_table(path):
-    """A telemetry CSV as {column: float64 array} (or a DataFrame with pandas)."""
+    """A telemetry CSV as {column: float64 array} (a DataFrame with pandas; array('d') without NumPy)."""
     with open(path, newline="") as f:
-        header = next(csv.reader(f))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2) if os.path.getsize(path) > 0 else np.zeros((0, len(header)))
+        rows = csv.reader(f)
+        header = next(rows)
+        if np is None:
+            cols = [array.array("d") for _ in header]
+            for row in rows:
+                for c, v in zip(cols, row):
+                    c.append(float(v))
+            return dict(zip(header, cols))
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     if data.size == 0:
         data = np.zeros((0, len(header)))
     try:
