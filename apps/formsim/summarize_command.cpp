@@ -14,6 +14,7 @@
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
 #include "sim/telemetry.hpp"
+#include "sim/telemetry_check.hpp"
 #include "sim/toml_reader.hpp"
 
 namespace formsim::app {
@@ -38,6 +39,12 @@ void summarize(const SummarizeOptions& o) {
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
   if (!std::filesystem::is_directory(std::filesystem::path(o.out) / "telemetry"))
     throw std::invalid_argument("--out: " + o.out + " has no telemetry/ folder");
+  const std::vector<std::string> problems = sim::telemetry_problems(o.out, sc);
+  if (!problems.empty()) {
+    std::string all = "--out: the telemetry does not match " + o.scenario + ": " + problems.front();
+    for (std::size_t i = 1; i < problems.size(); ++i) all += "; " + problems[i];
+    throw std::invalid_argument(all);
+  }
   sim::RunInfo info;
   info.dds = o.dds;
   info.processes = o.processes;

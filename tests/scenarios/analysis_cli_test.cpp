@@ -240,3 +240,37 @@ TEST(AnalysisCli, DispersionsDifferPerSeedAreRecordedAndRepeat) {
 }
 
 }  // namespace
+
+namespace {
+
+// formsim summarize checks the telemetry against the scenario: the CLI's own output passes; a cut
+// file, a header-only file and another scenario's telemetry are refused (exit 2) naming the file.
+TEST(AnalysisCli, SummarizeChecksTheTelemetryAgainstTheScenario) {
+  const fs::path dir = work_dir() / "summarize";
+  const std::string sc = scenario("formation-converse");
+  ASSERT_EQ(run({"run", sc, "--inprocess", "--no-plots", "-q", "--out", dir.string()}).status, 0);
+  const Result ok = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  const Result other = run({"summarize", scenario("mekf-vectors"), "--out", dir.string()});
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("vehicle-1.csv: 4000 rows, the scenario has 3000 ticks"), std::string::npos) << other.err;
+
+  const fs::path v2 = dir / "telemetry" / "vehicle-2.csv";
+  const std::string text = slurp(v2);
+  std::ofstream(v2, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() - 40);  // cut in the last row
+  const Result cut = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(cut.status, 2);
+  EXPECT_NE(cut.err.find("vehicle-2.csv: row 4000 has"), std::string::npos) << cut.err;
+
+  std::ofstream(v2, std::ios::binary | std::ios::trunc) << text.substr(0, text.find('\n') + 1);  // header only
+  const Result header = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(header.status, 2);
+  EXPECT_NE(header.err.find("vehicle-2.csv: 0 rows, the scenario has 4000 ticks"), std::string::npos) << header.err;
+
+  fs::remove(dir / "telemetry" / "coordinator.csv");
+  const Result missing = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("coordinator.csv: missing"), std::string::npos) << missing.err;
+}
+
+}  // namespace
