@@ -7,7 +7,9 @@ Reads OUT_DIR/telemetry/vehicle-<id>.csv (and OUT_DIR/telemetry/formation.csv wh
 writes PNG files to OUT_DIR/plots/: estimation error, pointing error, rate-estimation error (with
 the raw gyro error dashed), per vehicle the wheel speeds and torques, thruster torques and gyro
 drift (estimate and truth), and for formations the pairwise angles, relative-attitude errors and
-target errors. Column names: scenarios/README.md ("Output").
+target errors. Column names: scenarios/README.md ("Output"). Log axes for errors and pairwise angles (values
+<= 0 are not drawn: no floor), coordinator phase changes marked, series decimated to about
+MAX_POINTS points keeping each bucket's largest magnitude (a 6000 s run plots fast, in little memory).
 """
 import csv
 import glob
@@ -18,19 +20,65 @@ import matplotlib
 
 matplotlib.use("Agg")  # headless: no display needed
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 
-def read(path):
+MAX_POINTS = 4000  # per series: a 6000 s run at 10 Hz is 60 000 rows
+
+
+def read(path, max_points=MAX_POINTS):
+    """The columns of a telemetry CSV (NumPy's C reader), decimated to at most about max_points
+    rows: each kept point is the row-bucket's value of largest magnitude (so error peaks and
+    saturations stay visible), its time the bucket's first."""
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], rows[1:]
-    cols = {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
-    return header, cols
+        header = next(csv.reader(f))
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    n = data.shape[0]
+    stride = max(1, -(-n // max_points))
+    if stride > 1:
+        m = n // stride * stride
+        head = data[:m].reshape(-1, stride, data.shape[1])
+        mag = np.where(np.isnan(head), -1.0, np.abs(head))
+        pick = np.take_along_axis(head, mag.argmax(axis=1)[:, None, :], axis=1)[:, 0, :]
+        pick[:, 0] = head[:, 0, 0]  # t_s: the bucket's first time
+        data = np.vstack([pick, data[m:]]) if m < n else pick
+    return header, {name: data[:, i] for i, name in enumerate(header)}
+
+
+def positive(values):
+    """For a log axis: zeros and negatives are not drawn (no artificial floor)."""
+    v = np.asarray(values, dtype=float)
+    return np.where(v > 0.0, v, np.nan)
+
+
+def phase_changes(tel):
+    """Times at which the coordinator's phase changes (formations), for event marks."""
+    path = os.path.join(tel, "coordinator.csv")
+    if not os.path.exists(path):
+        return []
+    marks = []
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        if "phase" not in header:
+            return []
+        it, ip = header.index("t_s"), header.index("phase")
+        last = None
+        for r in reader:
+            if r[ip] != last and last is not None:
+                marks.append(float(r[it]))
+            last = r[ip]
+    return marks
+
+
+def mark_events(ax, marks):
+    for i, t in enumerate(marks[:50]):
+        ax.axvline(t, color="0.4", lw=0.6, ls=":", label="coordinator phase change" if i == 0 else None)
 
 
 def plot_columns(ax, t, cols, names, labels=None, log=False):
     for i, n in enumerate(names):
-        ax.plot(t, cols[n], lw=0.8, label=(labels[i] if labels else n))
+        ax.plot(t, positive(cols[n]) if log else cols[n], lw=0.8, label=(labels[i] if labels else n))
     if log:
         ax.set_yscale("log")
     ax.grid(True, alpha=0.3)
@@ -66,10 +114,10 @@ def main():
         fig, ax = plt.subplots(figsize=(8, 4))
         for vid, cols in data.items():
             if column in cols:
-                values = [max(v, 1e-12) for v in cols[column]] if log else cols[column]
+                values = positive(cols[column]) if log else cols[column]
                 line, = ax.plot(cols["t_s"], values, lw=0.8, label=f"vehicle {vid}")
                 if dashed and dashed in cols:
-                    ref = [max(v, 1e-12) for v in cols[dashed]] if log else cols[dashed]
+                    ref = positive(cols[dashed]) if log else cols[dashed]
                     ax.plot(cols["t_s"], ref, "--", lw=0.6, color=line.get_color(), alpha=0.7)
         ax.set_xlabel("time [s]")
         ax.set_ylabel(ylabel)
@@ -83,7 +131,7 @@ def main():
 
     def moving(cols, names):
         # a panel only for quantities that are not identically zero (and not all NaN)
-        return [n for n in names if any(v != 0.0 and v == v for v in cols[n])]
+        return [n for n in names if np.any(np.nan_to_num(np.asarray(cols[n])) != 0.0)]
 
     for vid, cols in data.items():
         wheels = moving(cols, [c for c in cols if c.startswith("wheel_speed_rpm_")])
@@ -116,17 +164,22 @@ def main():
         plt.close(fig)
 
     formation = os.path.join(tel, "formation.csv")
+    marks = phase_changes(tel)
     if os.path.exists(formation):
         _, cols = read(formation)
         for prefix, ylabel, name in (("angle_", "pairwise angle [deg]", "pairwise_angles"),
                                      ("relerr_", "relative attitude error [deg]", "relative_attitude_error"),
                                      ("target_error_", "true attitude to commanded target [deg]", "target_error")):
-            names = [c for c in cols if c.startswith(prefix) and any(v == v for v in cols[c])]
+            names = [c for c in cols if c.startswith(prefix) and not np.all(np.isnan(cols[c]))]
             if not names:
                 continue
             fig, ax = plt.subplots(figsize=(8, 4))
-            plot_columns(ax, cols["t_s"], cols, names, [n[len(prefix):].replace("_deg", "") for n in names],
-                         log=(prefix != "angle_"))
+            # pairwise angles span 177° -> 0.005°: a log axis like the errors
+            labels = ["vehicles " + n[len(prefix):].replace("_deg", "").replace("_", "-") if prefix != "target_error_"
+                      else "vehicle " + n[len(prefix):].replace("_deg", "") for n in names]
+            plot_columns(ax, cols["t_s"], cols, names, labels, log=True)
+            mark_events(ax, marks)
+            ax.legend(fontsize=7)
             ax.set_xlabel("time [s]")
             ax.set_ylabel(ylabel)
             fig.tight_layout()

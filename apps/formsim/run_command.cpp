@@ -256,6 +256,18 @@ void add_run_command(CLI::App& app) {
       "      --sweep vehicle.1.estimator.process_noise=variable,constant --no-plots\n"
       "Exit status: 0 ok, 2 bad input (missing file, bad scenario: one line naming file:line, key and problem).");
   cmd->callback([o] { run(*o); });
+
+  // formsim plot OUT: the same plots, re-drawn from a finished run's telemetry.
+  auto p = std::make_shared<RunOptions>();
+  CLI::App* plot = app.add_subcommand("plot", "Re-draw the plots of a finished run (OUT/telemetry -> OUT/plots)");
+  plot->add_option("out", p->out, "The run's output folder (holds telemetry/)")->required();
+  plot->add_option("--python", p->python, "Python interpreter with matplotlib (default: the one found at build time)");
+  plot->add_option("--plot-script", p->plot_script, "Plot script (default: plot_run.py beside this executable)");
+  plot->callback([p] {
+    if (!fs::is_directory(fs::path(p->out) / "telemetry")) throw std::invalid_argument(p->out + ": no telemetry/ folder");
+    if (run_plots(*p, p->out) != 0) throw std::runtime_error("the plot script failed (see above)");
+    std::printf("plots: %s/plots/\n", p->out.c_str());
+  });
 }
 
 }  // namespace formsim::app
