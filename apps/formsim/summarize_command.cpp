@@ -12,6 +12,7 @@
 
 #include "apps/cli/cli.hpp"
 #include "sim/scenario.hpp"
+#include "apps/formsim/monte_carlo_run.hpp"
 #include "sim/summary.hpp"
 #include "sim/telemetry.hpp"
 #include "sim/telemetry_check.hpp"
@@ -27,12 +28,15 @@ struct SummarizeOptions {
   int processes = 1;
   double wall_s = 0.0;
   long long seed = -1;
+  std::vector<std::string> sets;  // --set KEY=VALUE, as the run had them
 };
 
 void summarize(const SummarizeOptions& o) {
   sim::Scenario sc;
   try {
-    sc = sim::load_scenario(o.scenario);
+    std::vector<sim::ScenarioOverride> overrides;
+    for (const std::string& t : o.sets) overrides.push_back(parse_override(t, "--set"));
+    sc = sim::load_scenario(o.scenario, overrides);
   } catch (const sim::ScenarioError& e) {
     throw std::invalid_argument(e.what());
   }
@@ -75,6 +79,7 @@ void add_summarize_command(CLI::App& app) {
   cmd->add_option("--wall-s", o->wall_s, "Wall-clock duration of the run [s], if known")->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "The seed the processes used, if not the scenario's")
       ->transform(cli::decimal_range(0, INT64_MAX));
+  cmd->add_option("--set", o->sets, "KEY=VALUE: the --set overrides the run had (repeatable)")->take_all()->allow_extra_args(false);
   cmd->footer("Example: formsim summarize scenarios/formation-converse.toml --out out/docker --dds mixed --processes 4");
   cmd->callback([o] { summarize(*o); });
 }
