@@ -45,6 +45,17 @@ def read(path, max_points=MAX_POINTS):
     return header, {name: data[:, i] for i, name in enumerate(header)}
 
 
+def readable(column):
+    """A legend for a telemetry column: wheel_speed_rpm_2 -> "wheel 2", thruster_torque_x_nm -> "body x"."""
+    for prefix in ("wheel_speed_rpm_", "wheel_torque_nm_"):
+        if column.startswith(prefix):
+            return "wheel " + column[len(prefix):]
+    for axis in ("x", "y", "z"):
+        if "_%s_" % axis in column:
+            return "body " + axis
+    return column
+
+
 def positive(values):
     """For a log axis: zeros and negatives are not drawn (no artificial floor)."""
     v = np.asarray(values, dtype=float)
@@ -148,11 +159,11 @@ def main():
         for names, label in ((wheels, "wheel speed [rpm]"), (wheel_torques, "wheel torque [N·m]"),
                              (thrusters, "thruster torque [N·m]")):
             if names:
-                plot_columns(axes[row][0], cols["t_s"], cols, names)
+                plot_columns(axes[row][0], cols["t_s"], cols, names, [readable(n) for n in names])
                 axes[row][0].set_ylabel(label)
                 row += 1
         if drift:
-            plot_columns(axes[row][0], cols["t_s"], cols, drift)
+            plot_columns(axes[row][0], cols["t_s"], cols, drift, ["estimate " + readable(n) for n in drift])
             truth = [c.replace("_est_", "_true_") for c in drift]
             for c in truth:
                 if c in cols:
