@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
+#include "sim/toml_reader.hpp"
 
 namespace formsim::sim {
 namespace {
@@ -19,9 +21,17 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+// What an error may echo of a file's text: printable ASCII, cut (sim/toml_reader.hpp).
+std::string printable(const std::string& text) {
+  std::string out = cut_for_message(text, 40);
+  for (char& c : out)
+    if (c < 0x20 || c > 0x7e) c = '?';
+  return out;
+}
+
 std::string header_problem(const std::vector<std::string>& got, const std::vector<std::string>& want) {
   for (std::size_t i = 0; i < std::min(got.size(), want.size()); ++i)
-    if (got[i] != want[i]) return "column " + std::to_string(i + 1) + " is '" + got[i] + "', the scenario writes '" + want[i] + "'";
+    if (got[i] != want[i]) return "column " + std::to_string(i + 1) + " is '" + printable(got[i]) + "', the scenario writes '" + want[i] + "'";
   if (got.size() != want.size())
     return std::to_string(got.size()) + " columns, the scenario writes " + std::to_string(want.size());
   return "";
@@ -30,9 +40,14 @@ std::string header_problem(const std::vector<std::string>& got, const std::vecto
 // `exact`: the file must have every tick; otherwise it may stop early (not be longer).
 void check_file(const std::string& path, const std::vector<std::string>& columns, std::int64_t ticks, bool exact,
                 std::vector<std::string>& problems) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    problems.push_back(path + ": is a directory, not a telemetry file");
+    return;
+  }
   std::ifstream in(path);
   if (!in) {
-    problems.push_back(path + ": missing (the scenario writes it)");
+    problems.push_back(path + ": cannot open the telemetry file (missing? the scenario writes it)");
     return;
   }
   std::string line;

@@ -270,7 +270,7 @@ TEST(AnalysisCli, SummarizeChecksTheTelemetryAgainstTheScenario) {
   fs::remove(dir / "telemetry" / "coordinator.csv");
   const Result missing = run({"summarize", sc, "--out", dir.string()});
   EXPECT_EQ(missing.status, 2);
-  EXPECT_NE(missing.err.find("coordinator.csv: missing"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("coordinator.csv: cannot open the telemetry file (missing?"), std::string::npos) << missing.err;
 }
 
 }  // namespace

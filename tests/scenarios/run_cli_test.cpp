@@ -192,14 +192,16 @@ TEST(RunCli, SummarizeRejectsTelemetryThatIsNotTelemetry) {
     EXPECT_EQ(lines(r.err), 1) << r.err;
     for (char c : r.err) EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << "raw byte in: " << r.err;
   };
-  expect_bad("vehicle-1.csv: cannot open the telemetry file");
+  expect_bad("vehicle-1.csv: cannot open the telemetry file");  // (missing)
   fs::create_directory(csv);
   expect_bad("vehicle-1.csv: is a directory");
   fs::remove(csv);
+  // The telemetry is checked against the scenario first (sim/telemetry_check.hpp): a file with
+  // other columns is refused there, raw bytes shown as '?'.
   { std::ofstream(csv) << "t_s,tick\n0.1,\x01\x02\xff\n"; }
-  expect_bad("vehicle-1.csv:2: not a number: '??");
-  { std::ofstream(csv) << "t_s,tick\n0.1,1,2\n"; }
-  expect_bad("vehicle-1.csv:2: 3 values for 2 columns");
+  expect_bad("vehicle-1.csv: not this scenario's columns: 2 columns");
+  { std::ofstream(csv) << "t_s,\x01\x02\xff\n0.1,1,2\n"; }
+  expect_bad("vehicle-1.csv: not this scenario's columns: column 2 is '\x3f\x3f\x3f'");  // three '?' (escaped: no trigraph)
 }
 
 TEST(RunCli, MissingOptionsAreBadInput) {
