@@ -14,6 +14,7 @@
 #include "environment/orbit.hpp"
 #include "environment/relative_orbit.hpp"
 #include "environment/sun.hpp"
+#include "sim/dispersions.hpp"
 #include "sim/toml_reader.hpp"
 #include "vehicle/random.hpp"
 
@@ -650,6 +651,7 @@ Scenario read(const TomlDocument& doc, const std::string& file) {
     if (spec.estimator.attitude == AttitudeEstimator::kRelative && !sc.coordinator)
       v.fail("estimator", "the relative estimator needs a [coordinator] to supply the attitude (§VII)");
   }
+  sc.dispersions = read_dispersions(root);
   root.reject_unknown_keys();
   return sc;
 }

@@ -27,6 +27,7 @@
 #include "apps/formsim/launcher.hpp"
 #include "apps/formsim/monte_carlo_run.hpp"
 #include "apps/formsim/progress.hpp"
+#include "sim/dispersions.hpp"
 #include "sim/output_budget.hpp"
 #include "sim/runner.hpp"
 #include "sim/scenario.hpp"
@@ -148,10 +149,13 @@ nlohmann::json run_one(const sim::Scenario& sc, const std::string& dir, bool qui
   auto progress = std::make_shared<Progress>(sc.name + " seed " + std::to_string(sc.seed), quiet, interval_s);
   ro.progress_every = std::max<std::int64_t>(1, sc.ticks() / 200);
   ro.progress = [&sc, progress](const sim::RunProgress& p) { progress->ticks(p.tick, p.ticks, sc.step_s); };
-  const sim::RunResult r = sim::run_inprocess(sc, dir, ro);
+  nlohmann::json drawn;
+  const sim::Scenario dispersed = sim::disperse(sc, drawn);
+  const sim::RunResult r = sim::run_inprocess(dispersed, dir, ro);
   sim::RunInfo info;
   info.wall_s = r.wall_s;
-  nlohmann::json s = sim::summarize(dir, sc, info);
+  nlohmann::json s = sim::summarize(dir, dispersed, info);
+  if (!drawn.is_null()) s["dispersions"] = drawn;
   sim::write_summary(dir, s);
   return s;
 }
@@ -168,6 +172,8 @@ void run(RunOptions o) {
   if (!o.inprocess && (many || !overrides.empty()))
     throw std::invalid_argument("--monte-carlo, --sweep, --shard and --set: need --inprocess");
   sim::Scenario sc = load(o.scenario, overrides);
+  if (!o.inprocess && sc.dispersions.any())
+    throw std::invalid_argument(o.scenario + ": [dispersions] are drawn by the in-process runner: run it with --inprocess");
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
   if (!o.inprocess && !sc.coordinator)
     throw std::invalid_argument(o.scenario + " has no [coordinator]: run it with --inprocess (one process), or add a "
@@ -253,6 +259,18 @@ void add_run_command(CLI::App& app) {
       "      --sweep vehicle.1.estimator.process_noise=variable,constant --no-plots\n"
       "Exit status: 0 ok, 2 bad input (missing file, bad scenario: one line naming file:line, key and problem).");
   cmd->callback([o] { run(*o); });
+
+  // formsim plot OUT: the same plots, re-drawn from a finished run's telemetry.
+  auto p = std::make_shared<RunOptions>();
+  CLI::App* plot = app.add_subcommand("plot", "Re-draw the plots of a finished run (OUT/telemetry -> OUT/plots)");
+  plot->add_option("out", p->out, "The run's output folder (holds telemetry/)")->required();
+  plot->add_option("--python", p->python, "Python interpreter with matplotlib (default: the one found at build time)");
+  plot->add_option("--plot-script", p->plot_script, "Plot script (default: plot_run.py beside this executable)");
+  plot->callback([p] {
+    if (!fs::is_directory(fs::path(p->out) / "telemetry")) throw std::invalid_argument(p->out + ": no telemetry/ folder");
+    if (run_plots(*p, p->out) != 0) throw std::runtime_error("the plot script failed (see above)");
+    std::printf("plots: %s/plots/\n", p->out.c_str());
+  });
 }
 
 }  // namespace formsim::app

@@ -212,3 +212,65 @@ TEST(AnalysisCli, ProgressLinesWhenStdoutIsNotATerminal) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(AnalysisCli, DispersionsDifferPerSeedAreRecordedAndRepeat) {
+  std::vector<std::string> inertias[2];
+  json table;
+  for (int pass = 0; pass < 2; ++pass) {
+    const fs::path dir = work_dir() / ("dispersed-" + std::to_string(pass));
+    // 60 s instead of 600: the draws, not the settling, are under test here.
+    const Result r = run({"run", scenario("pointing-wheels-dispersed"), "--inprocess", "--no-plots", "-q", "--out", dir.string(),
+                          "--monte-carlo", "16", "--set", "duration_s=60", "--set", "steady_state_start_s=30"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(slurp(dir / "summary.json"));
+    for (const json& run : s["runs"]) {
+      ASSERT_TRUE(run.contains("dispersions")) << run.dump();
+      inertias[pass].push_back(run["dispersions"]["1"]["inertia_kg_m2"].dump() + run["dispersions"]["1"]["initial_attitude_rotation_deg"].dump());
+    }
+    table = s["monte_carlo"]["vehicles"]["1"]["pointing_error_rms_deg"];
+    EXPECT_NE(r.out.find("p95"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(inertias[0], inertias[1]);
+  std::vector<std::string> sorted = inertias[0];
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()) - sorted.begin(), 16);
+  for (const char* k : {"p5", "p50", "p95", "p99", "worst_seed"}) EXPECT_TRUE(table.contains(k)) << k;
+}
+
+}  // namespace
+
+namespace {
+
+// formsim summarize checks the telemetry against the scenario: the CLI's own output passes; a cut
+// file, a header-only file and another scenario's telemetry are refused (exit 2) naming the file.
+TEST(AnalysisCli, SummarizeChecksTheTelemetryAgainstTheScenario) {
+  const fs::path dir = work_dir() / "summarize";
+  const std::string sc = scenario("formation-converse");
+  ASSERT_EQ(run({"run", sc, "--inprocess", "--no-plots", "-q", "--out", dir.string()}).status, 0);
+  const Result ok = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  const Result other = run({"summarize", scenario("mekf-vectors"), "--out", dir.string()});
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("vehicle-1.csv: 4000 rows, the scenario has 3000 ticks"), std::string::npos) << other.err;
+
+  const fs::path v2 = dir / "telemetry" / "vehicle-2.csv";
+  const std::string text = slurp(v2);
+  std::ofstream(v2, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() - 40);  // cut in the last row
+  const Result cut = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(cut.status, 2);
+  EXPECT_NE(cut.err.find("vehicle-2.csv: row 4000 has"), std::string::npos) << cut.err;
+
+  std::ofstream(v2, std::ios::binary | std::ios::trunc) << text.substr(0, text.find('\n') + 1);  // header only
+  const Result header = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(header.status, 2);
+  EXPECT_NE(header.err.find("vehicle-2.csv: 0 rows, the scenario has 4000 ticks"), std::string::npos) << header.err;
+
+  fs::remove(dir / "telemetry" / "coordinator.csv");
+  const Result missing = run({"summarize", sc, "--out", dir.string()});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("coordinator.csv: cannot open the telemetry file (missing?"), std::string::npos) << missing.err;
+}
+
+}  // namespace
