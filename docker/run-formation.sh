@@ -4,7 +4,7 @@
 # it, and checks that its telemetry is bit-identical to the same scenario run in one process.
 # Usage: docker/run-formation.sh [SCENARIO_NAME] [BUILD_DIR]   (default formation-converse, build)
 #   FORMSIM_DOCKER_OUT  output folder (default out/docker/<scenario>)
-#   FORMSIM_DOCKER_KILL a vehicle service (e.g. vehicle-2) to `docker kill` mid-run: Docker restarts
+#   FORMSIM_DOCKER_KILL a vehicle service (e.g. vehicle-2) to kill mid-run (SIGKILL): Docker restarts
 #                       it (restart: on-failure), it resumes from its journal; the hash must not change
 # Exit status: 0 identical, 1 the run failed or the hashes differ, 2 bad input.
 set -euo pipefail
@@ -53,8 +53,17 @@ else
     sleep 0.01
   done
   ((size > 400000)) || { echo "run-formation: $kill_service never got ~1000 ticks into the run" >&2; exit 1; }
-  docker kill -s KILL "$victim" >/dev/null
-  echo "run-formation: docker kill (SIGKILL) of $kill_service after $size journal bytes" >&2
+  # Docker does not apply a restart policy to a container stopped by `docker kill` (a manual stop);
+  # it does to one whose process died. So: SIGKILL the container's process as a crash would (needs
+  # root on the host), else `docker kill` and start it again by hand.
+  if [[ $(id -u) == 0 ]]; then
+    kill -KILL "$(docker inspect -f '{{.State.Pid}}' "$victim")"
+    echo "run-formation: SIGKILL to the process of $kill_service after $size journal bytes (Docker restarts it: on-failure)" >&2
+  else
+    docker kill -s KILL "$victim" >/dev/null
+    docker start "$victim" >/dev/null
+    echo "run-formation: docker kill of $kill_service after $size journal bytes, then docker start" >&2
+  fi
   coordinator_id=$("${compose[@]}" ps -q coordinator)
   status=$(timeout 600 docker wait "$coordinator_id")
   "${compose[@]}" logs --no-color >>"$out/compose.log" 2>&1
