@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -292,15 +293,27 @@ JournalWriter::~JournalWriter() {
 }
 
 void JournalWriter::append(const std::vector<std::uint8_t>& payload) {
-  ByteWriter w;
-  w.u32(static_cast<std::uint32_t>(payload.size()));
-  std::vector<std::uint8_t> b = w.bytes();
-  b.reserve(payload.size() + 8);
-  b.insert(b.end(), payload.begin(), payload.end());
-  w.clear();
-  w.u32(fnv1a(payload.data(), payload.size()));
-  b.insert(b.end(), w.bytes().begin(), w.bytes().end());
-  write_all(b);
+  // One writev(2): length, payload, checksum; no copy of the payload.
+  std::uint8_t head[4];
+  std::uint8_t tail[4];
+  const std::uint32_t n = static_cast<std::uint32_t>(payload.size());
+  const std::uint32_t sum = fnv1a(payload.data(), payload.size());
+  for (int i = 0; i < 4; ++i) {
+    head[i] = static_cast<std::uint8_t>(n >> (8 * i));
+    tail[i] = static_cast<std::uint8_t>(sum >> (8 * i));
+  }
+  iovec v[3] = {{head, 4}, {const_cast<std::uint8_t*>(payload.data()), payload.size()}, {tail, 4}};
+  const std::size_t total = payload.size() + 8;
+  ssize_t done = ::writev(fd_, v, 3);
+  while (done < 0 && errno == EINTR) done = ::writev(fd_, v, 3);
+  if (done < 0) throw std::runtime_error(sys_error(path_, "write"));
+  if (static_cast<std::size_t>(done) < total) {  // a short write (disk full, a signal): finish it, or fail
+    std::vector<std::uint8_t> b(head, head + 4);
+    b.insert(b.end(), payload.begin(), payload.end());
+    b.insert(b.end(), tail, tail + 4);
+    b.erase(b.begin(), b.begin() + done);
+    write_all(b);
+  }
 }
 
 void JournalWriter::write_all(const std::vector<std::uint8_t>& b) {

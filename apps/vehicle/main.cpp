@@ -343,7 +343,7 @@ class VehicleProcess {
     publish(s, -1);
     return run_control_->start_tick;
   }
-  std::vector<std::uint8_t> journal_bytes(const sim::VehicleTickInput& in) {
+  const std::vector<std::uint8_t>& journal_bytes(const sim::VehicleTickInput& in) {
     journal_scratch_.clear();
     sim::encode(journal_scratch_, in);
     return journal_scratch_.bytes();
