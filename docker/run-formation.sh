@@ -46,18 +46,22 @@ else
   [[ "$kill_service" =~ ^vehicle-[0-9]+$ ]] || { echo "run-formation: FORMSIM_DOCKER_KILL=$kill_service: expected vehicle-N" >&2; exit 2; }
   "${compose[@]}" up --no-color -d >"$out/compose.log" 2>&1 || { cat "$out/compose.log" >&2; exit 1; }
   journal="$out/journal/$kill_service.bin"
-  victim=$("${compose[@]}" ps -q "$kill_service")  # looked up now: the compose CLI takes ~1 s, docker kill does not
+  # The docker CLI, not compose's (which takes ~1 s): the run lasts a few seconds.
+  victim=$(docker ps -q --filter "label=com.docker.compose.project=$project" --filter "label=com.docker.compose.service=$kill_service")
+  [[ -n "$victim" ]] || { echo "run-formation: no running container of $kill_service" >&2; exit 1; }
   for _ in $(seq 1200); do
     size=$(stat -c %s "$journal" 2>/dev/null || echo 0)
-    ((size > 400000)) && break  # ~1000 ticks of ~420 bytes
+    ((size > 200000)) && break  # ~500 ticks of ~300 bytes
     sleep 0.01
   done
-  ((size > 400000)) || { echo "run-formation: $kill_service never got ~1000 ticks into the run" >&2; exit 1; }
+  ((size > 200000)) || { echo "run-formation: $kill_service never got ~500 ticks into the run" >&2; exit 1; }
   # Docker does not apply a restart policy to a container stopped by `docker kill` (a manual stop);
   # it does to one whose process died. So: SIGKILL the container's process as a crash would (needs
   # root on the host), else `docker kill` and start it again by hand.
+  pid=$(docker inspect -f '{{.State.Pid}}' "$victim")
+  ((pid > 1)) || { echo "run-formation: $kill_service is not running any more (the run was faster than this script)" >&2; exit 1; }
   if [[ $(id -u) == 0 ]]; then
-    kill -KILL "$(docker inspect -f '{{.State.Pid}}' "$victim")"
+    kill -KILL "$pid"
     echo "run-formation: SIGKILL to the process of $kill_service after $size journal bytes (Docker restarts it: on-failure)" >&2
   else
     docker kill -s KILL "$victim" >/dev/null
@@ -76,7 +80,7 @@ else
   grep -h "resumed at tick" "$out/compose.log" >&2
   grep -q "decision at tick" "$out/compose.log" && { echo "run-formation: a vehicle was declared lost" >&2; exit 1; }
   for _ in $(seq 100); do  # the vehicles leave after the coordinator (at most a few seconds)
-    [[ -z "$("${compose[@]}" ps -q --filter status=running 2>/dev/null)" ]] && break
+    [[ -z "$(docker ps -q --filter "label=com.docker.compose.project=$project")" ]] && break
     sleep 0.1
   done
 fi
