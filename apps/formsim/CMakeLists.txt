@@ -5,7 +5,8 @@ add_executable(formsim
   env_command.cpp
   run_command.cpp
   summarize_command.cpp
-  launcher.cpp)
+  launcher.cpp
+  faults.cpp)
 target_include_directories(formsim PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(formsim PRIVATE formsim::environment formsim::sim formsim_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
 formsim_warnings(formsim)

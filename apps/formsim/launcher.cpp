@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "apps/cli/cli.hpp"
+#include "apps/formsim/faults.hpp"
 #include "sim/runner.hpp"
 #include "sim/summary.hpp"
 
@@ -158,47 +159,6 @@ struct Child {
   bool stop_sent = false;
 };
 
-// One fault of the run (--kill, or a process that crashed) and how the run recovered from it.
-struct Fault {
-  std::string process;   // as named in --kill: "vehicle-2", "coordinator" (the active one), "standby"
-  std::string pid_name;  // the child it hit
-  std::int64_t tick = 0; // ticks the run had completed when it happened
-  std::string kind;      // "kill" (--kill) | "crash" (died of a signal on its own)
-  Clock::time_point at{};
-  bool recovered = false;
-  double recovery_s = 0.0;
-  std::string recovery;  // how
-};
-
-// --kill PROCESS@TICK
-struct KillPlan {
-  std::string process;
-  std::int64_t tick = 0;
-  bool done = false;
-};
-
-KillPlan parse_kill(const std::string& spec, const std::vector<std::string>& vehicles, std::int64_t ticks, bool standby) {
-  const std::size_t at = spec.rfind('@');
-  const std::string usage = "--kill " + spec + ": expected PROCESS@TICK with PROCESS coordinator, " +
-                            (standby ? "standby" : "standby (with --standby-coordinator)") + " or one of " +
-                            [&] {
-                              std::string v;
-                              for (const std::string& n : vehicles) v += (v.empty() ? "" : ", ") + n;
-                              return v;
-                            }() +
-                            " and TICK in 0.." + std::to_string(ticks - 1);
-  if (at == std::string::npos || at == 0 || at + 1 == spec.size()) throw std::invalid_argument(usage);
-  KillPlan k;
-  k.process = spec.substr(0, at);
-  const std::string t = spec.substr(at + 1);
-  if (t.find_first_not_of("0123456789") != std::string::npos || t.size() > 18) throw std::invalid_argument(usage);
-  k.tick = std::stoll(t);
-  const bool known = k.process == "coordinator" || (k.process == "standby" && standby) ||
-                     std::find(vehicles.begin(), vehicles.end(), k.process) != vehicles.end();
-  if (!known || k.tick >= ticks) throw std::invalid_argument(usage);
-  return k;
-}
-
 void spawn(Child& c) {
   int out[2];
   int err[2];
@@ -270,7 +230,7 @@ class Launch {
   }
 
   const std::vector<Child>& children() const { return children_; }
-  const std::vector<Fault>& faults() const { return faults_; }
+  const FaultLog& faults() const { return faults_; }
   double run_wall_s() const { return run_started_ && run_ended_ ? Seconds(*run_ended_ - *run_started_).count() : 0.0; }
 
  private:
@@ -444,29 +404,19 @@ class Launch {
     return nullptr;
   }
 
-  static Fault fault(const std::string& process, const std::string& child, std::int64_t tick, const char* kind) {
-    Fault f;
-    f.process = process;
-    f.pid_name = child;
-    f.tick = tick;
-    f.kind = kind;
-    f.at = Clock::now();
-    return f;
-  }
-
   // Sends SIGKILL for every --kill whose tick the run has reached. With --restart-on-crash, one
   // fault at a time: a kill waits until the previous fault has recovered (so two kills never leave
   // the run without both coordinators or hit a process that is still replaying).
   void inject(std::int64_t done) {
     for (KillPlan& k : kills_) {
       if (k.done || done < k.tick) continue;
-      if (restart_ && std::any_of(faults_.begin(), faults_.end(), [](const Fault& f) { return !f.recovered; })) return;
+      if (restart_ && faults_.pending()) return;
       Child* c = target(k.process);
       if (c == nullptr) continue;  // not running now (restarting): tried again at the next progress line
       k.done = true;
       ::kill(c->pid, SIGKILL);
       c->killed_by_plan = true;
-      faults_.push_back(fault(k.process, c->name, done, "kill"));
+      faults_.hit(k.process, c->name, done, "kill");
       note("[launcher] --kill " + k.process + "@" + std::to_string(k.tick) + ": SIGKILL to " + c->name + " (pid " +
            std::to_string(c->pid) + ") after tick " + std::to_string(done));
     }
@@ -477,7 +427,7 @@ class Launch {
     const bool planned = c.killed_by_plan;
     c.killed_by_plan = false;
     if (!planned)
-      faults_.push_back(fault(c.vehicle ? c.name : (c.name == active_coordinator_ ? "coordinator" : "standby"), c.name, ticks_done_, "crash"));
+      faults_.hit(c.vehicle ? c.name : (c.name == active_coordinator_ ? "coordinator" : "standby"), c.name, ticks_done_, "crash");
     ++c.restarts;
     if (c.restarts == 1) c.argv.push_back(c.restart_flag);
     for (int& fd : c.fds)
@@ -497,22 +447,9 @@ class Launch {
 
   // Lines that end a fault: a vehicle resumed from its journal, a coordinator took the run over.
   void recovered(const Child& c, const std::string& text) {
-    const bool resumed = c.vehicle && text.find("resumed at tick") != std::string::npos;
     const bool took_over = !c.vehicle && text.find("took over the run") != std::string::npos;
-    const bool standing_by = !c.vehicle && text.find("standing by") != std::string::npos;
     if (took_over) active_coordinator_ = c.name;
-    if (!resumed && !took_over && !standing_by) return;
-    for (Fault& f : faults_) {
-      if (f.recovered) continue;
-      const bool coordinator = f.process == "coordinator";
-      if ((resumed && f.pid_name == c.name) || (took_over && coordinator) || (standing_by && !coordinator && f.pid_name == c.name)) {
-        f.recovered = true;
-        f.recovery_s = Seconds(Clock::now() - f.at).count();
-        const std::size_t p = text.find(resumed ? "resumed" : took_over ? "took over" : "standing by");
-        f.recovery = c.name + " " + text.substr(p);
-      }
-    }
-    note("[" + c.name + "] " + text);
+    if (faults_.line(c.name, c.vehicle, text) || took_over) note("[" + c.name + "] " + text);
   }
 
   static std::string strip(const std::string& line) {
@@ -579,7 +516,7 @@ class Launch {
   std::string failure_;
   std::vector<KillPlan> kills_;
   bool restart_;
-  std::vector<Fault> faults_;
+  FaultLog faults_;
   std::string active_coordinator_ = "coordinator";
   std::int64_t ticks_done_ = 0;
 
@@ -777,14 +714,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     procs.push_back(p);
   }
   d["processes"] = procs;
-  nlohmann::json faults = nlohmann::json::array();
-  for (const Fault& f : launch.faults()) {
-    nlohmann::json j{{"process", f.process}, {"child", f.pid_name}, {"tick", f.tick}, {"kind", f.kind}, {"recovered", f.recovered}};
-    j["recovery_s"] = f.recovered ? nlohmann::json(f.recovery_s) : nlohmann::json(nullptr);
-    if (f.recovered) j["recovery"] = f.recovery;
-    faults.push_back(j);
-  }
-  d["faults"] = faults;
+  d["faults"] = launch.faults().json();
   d["rejected_samples"] = rejected;
   if (co.is_object()) {
     d["losses"] = co.value("losses", nlohmann::json::array());
