@@ -351,6 +351,7 @@ class CoordinatorProcess {
     std::fprintf(stderr, "formsim-coordinator: took over the run at tick %lld (replayed %zu journalled ticks in %.3f s)\n",
                  static_cast<long long>(last + 1), resume_->records.size(), Seconds(Clock::now() - t0).count());
     resume_.reset();
+    took_over_at_ = last + 1;
     return last + 1;
   }
 
@@ -603,6 +604,9 @@ class CoordinatorProcess {
                  static_cast<long long>(at), mb.pid.c_str(), why.c_str(), wall - silent, wall, silent);
   }
 
+  // Ticks this process ran live (not replayed from the journal).
+  std::int64_t live_ticks() const { return ticks_done_ - std::max<std::int64_t>(took_over_at_, 0); }
+
   void finish() {
     if (node_) node_->finish();
     heartbeat_->set_state(m::ParticipantState::kDone);
@@ -618,7 +622,7 @@ class CoordinatorProcess {
           return true;
         },
         std::chrono::seconds(5));
-    const double tps = loop_wall_s_ > 0 ? static_cast<double>(ticks_done_) / loop_wall_s_ : 0.0;
+    const double tps = loop_wall_s_ > 0 ? static_cast<double>(live_ticks()) / loop_wall_s_ : 0.0;
     note("done: " + std::to_string(ticks_done_) + " ticks in " + fixed(loop_wall_s_) + " s (" + fixed(tps) + " ticks/s)" +
          (losses_.empty() ? "" : ", " + std::to_string(losses_.size()) + " vehicle(s) lost"));
     write_stats("");
@@ -655,8 +659,9 @@ class CoordinatorProcess {
     j["domain"] = c_.domain;
     j["run_id"] = run_id_.str();
     j["ticks"] = ticks_done_;
-    j["loop_wall_s"] = loop_wall_s_;
-    j["ticks_per_s"] = loop_wall_s_ > 0 ? static_cast<double>(ticks_done_) / loop_wall_s_ : 0.0;
+    j["loop_wall_s"] = loop_wall_s_;  // from took_over_at_tick on, if this process took the run over
+    j["took_over_at_tick"] = took_over_at_;
+    j["ticks_per_s"] = loop_wall_s_ > 0 ? static_cast<double>(live_ticks()) / loop_wall_s_ : 0.0;
     j["wait_for_states_mean_s"] = ticks_done_ > 0 ? wait_total_s_ / static_cast<double>(ticks_done_) : 0.0;
     j["wait_for_states_max_s"] = wait_max_s_;
     j["heartbeat_max_gap_s"] = heartbeat_->max_gap_s();
@@ -728,6 +733,7 @@ class CoordinatorProcess {
   Clock::time_point last_presence_poll_{};
   Clock::time_point last_loss_check_{};
   std::int64_t ticks_done_ = 0;
+  std::int64_t took_over_at_ = -1;  // the first tick this process ran after taking the run over
   double loop_wall_s_ = 0.0;
   double wait_total_s_ = 0.0;
   double wait_max_s_ = 0.0;

@@ -685,7 +685,10 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   sim::RunInfo info;
   info.processes = static_cast<int>(launch.children().size());
   info.dds = o.dds;
-  info.wall_s = co.is_object() && co.contains("loop_wall_s") ? co["loop_wall_s"].get<double>() : launch.run_wall_s();
+  // After a takeover the active coordinator's loop covers only its own part of the run: then the
+  // launcher's clock (first to last progress line, recoveries included).
+  const bool took_over = co.is_object() && co.value("took_over_at_tick", -1) >= 0;
+  info.wall_s = co.is_object() && co.contains("loop_wall_s") && !took_over ? co["loop_wall_s"].get<double>() : launch.run_wall_s();
   nlohmann::json s = sim::summarize(out_dir, sc, info);
   nlohmann::json d;
   d["domain"] = domain.domain();
