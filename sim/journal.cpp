@@ -226,12 +226,15 @@ void decode(ByteReader& r, CoordinatorTickInput& in) {
   }
 }
 
-void encode(ByteWriter& w, const CoordinatorRecord& rec) {
-  encode(w, rec.input);
-  w.u32(static_cast<std::uint32_t>(rec.beacons.size()));
-  for (const BeaconEmission& b : rec.beacons) encode(w, b);
-  w.u32(static_cast<std::uint32_t>(rec.losses.size()));
-  for (const LossNote& l : rec.losses) {
+void encode(ByteWriter& w, const CoordinatorRecord& rec) { encode_record(w, rec.input, rec.beacons, rec.losses); }
+
+void encode_record(ByteWriter& w, const CoordinatorTickInput& input, const std::vector<BeaconEmission>& beacons,
+                   const std::vector<LossNote>& losses) {
+  encode(w, input);
+  w.u32(static_cast<std::uint32_t>(beacons.size()));
+  for (const BeaconEmission& b : beacons) encode(w, b);
+  w.u32(static_cast<std::uint32_t>(losses.size()));
+  for (const LossNote& l : losses) {
     w.u32(l.vehicle_id);
     w.str(l.reason);
     w.f64(l.silent_s);

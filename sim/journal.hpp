@@ -99,6 +99,9 @@ struct CoordinatorRecord {
   std::vector<LossNote> losses;         // in input.lost order
 };
 void encode(ByteWriter& w, const CoordinatorRecord& rec);
+// The same bytes from the parts (no copy of the input on the coordinator's hot path).
+void encode_record(ByteWriter& w, const CoordinatorTickInput& input, const std::vector<BeaconEmission>& beacons,
+                   const std::vector<LossNote>& losses);
 void decode(ByteReader& r, CoordinatorRecord& rec);
 
 enum class JournalKind : std::uint32_t { kVehicle = 1, kCoordinator = 2 };

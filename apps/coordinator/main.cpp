@@ -312,13 +312,11 @@ class CoordinatorProcess {
   }
 
   void journal(std::int64_t k, const sim::CoordinatorTickInput& in, const std::vector<sim::BeaconEmission>& beacons) {
-    record_.input = in;
-    record_.beacons = beacons;
-    record_.losses.clear();
+    loss_notes_.clear();
     for (const Loss& l : losses_)
-      if (l.tick == k) record_.losses.push_back(sim::LossNote{l.vehicle, l.reason, l.silent_s, l.last_heard_wall_s, l.declared_wall_s});
+      if (l.tick == k) loss_notes_.push_back(sim::LossNote{l.vehicle, l.reason, l.silent_s, l.last_heard_wall_s, l.declared_wall_s});
     record_bytes_.clear();
-    sim::encode(record_bytes_, record_);
+    sim::encode_record(record_bytes_, in, beacons, loss_notes_);
     journal_->append(record_bytes_.bytes());
   }
 
@@ -720,7 +718,7 @@ class CoordinatorProcess {
   std::optional<m::RunControl> run_control_;
   std::optional<sim::JournalWriter> journal_;
   std::optional<sim::JournalLock> journal_lock_;
-  sim::CoordinatorRecord record_;
+  std::vector<sim::LossNote> loss_notes_;
   sim::ByteWriter record_bytes_;
   m::ReaderFilter self_check_;
   m::GroupTargets g_;
