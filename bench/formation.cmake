@@ -13,3 +13,11 @@ add_custom_target(bench-formation
 if(TARGET formsim-bench-messaging)
   add_dependencies(bench-formation formsim-bench-messaging)
 endif()
+
+# DDS Security overhead: ticks/s secure vs plain per vendor setting (bench/formation/bench-security.sh).
+add_custom_target(bench-security
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formation/bench-security.sh --build-dir ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  DEPENDS formsim formsim-vehicle formsim-coordinator
+  USES_TERMINAL
+  COMMENT "DDS Security overhead (ticks/s secure / plain per vendor setting)")
