@@ -154,7 +154,7 @@ std::string governance_xml() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>230</max></id_range></domains>
+      <domains><id_range><min>0</min><max>)" + std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -194,7 +194,7 @@ std::string permissions_xml(std::string_view identity, std::time_t not_before, s
         <not_after>)" + xml_time(not_after) + R"(</not_after>
       </validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>230</max></id_range></domains>
+        <domains><id_range><min>0</min><max>)" + std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
 )";
   if (!pub.empty()) s += "        <publish>\n" + topic_list(pub) + "        </publish>\n";
   s += "        <subscribe>\n" + topic_list(every) + "        </subscribe>\n";

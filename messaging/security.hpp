@@ -31,6 +31,11 @@ inline constexpr std::string_view kCoordinatorIdentity = "coordinator";  // = kC
 inline constexpr std::string_view kObserverIdentity = "observer";
 inline constexpr std::string_view kStandbyCoordinatorIdentity = "coordinator-standby";
 
+// Highest domain id of a secure participant: the governance and permissions documents say 0..230,
+// the most Cyclone 0.10's access-control parser accepts (a larger id there fails as "failed in data
+// callback").
+inline constexpr int kMaxSecureDomainId = 230;
+
 struct SecurityFiles {
   std::string identity;
   std::string identity_ca;           // absolute paths

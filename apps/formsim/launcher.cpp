@@ -518,7 +518,12 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   if (sc.vehicles.size() > 32)
     throw std::invalid_argument(scenario_path + ": " + std::to_string(sc.vehicles.size()) +
                                 " vehicles; a distributed run takes at most 32 (use --inprocess)");
-  if (!o.security.empty()) check_identities(sc, o.security);
+  if (!o.security.empty()) {
+    if (o.domain > messaging::kMaxSecureDomainId)
+      throw std::invalid_argument("--domain: " + std::to_string(o.domain) + " with --security: secure domains are 0.." +
+                                  std::to_string(messaging::kMaxSecureDomainId) + " (docs/SECURITY.md)");
+    check_identities(sc, o.security);
+  }
   const DomainLock domain(o.domain);
   const fs::path out(out_dir);
   std::error_code ec;

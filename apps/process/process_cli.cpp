@@ -43,6 +43,11 @@ void add_process_options(CLI::App& app, ProcessOptions& o, const std::string& pr
 
 bool load_security(ProcessOptions& o, const std::string& identity, const std::string& program) {
   if (o.security.empty()) return true;
+  if (o.domain > messaging::kMaxSecureDomainId) {
+    std::cerr << program << ": --domain " << o.domain << " with --security: secure domains are 0.."
+              << messaging::kMaxSecureDomainId << " (docs/SECURITY.md)\n";
+    return false;
+  }
   try {
     o.security_files = messaging::load_security_files(o.security, identity);
   } catch (const messaging::SecurityError& e) {
