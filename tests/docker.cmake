@@ -30,6 +30,14 @@ if(FORMSIM_DOCKER_TESTS)
       # Alone: while it imports images and starts containers, formation runs beside it on the host
       # have seen their DDS traffic stall for 0.5-2 s (false losses in two real-time tests).
       RUN_SERIAL TRUE)
+    # The same with DDS Security: each container mounts only its own identity (docker/compose.secure.yml).
+    add_test(NAME docker_formation_secure_matches_inprocess
+             COMMAND ${PROJECT_SOURCE_DIR}/docker/run-formation.sh --secure formation-converse ${PROJECT_BINARY_DIR}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_property(TEST docker_formation_secure_matches_inprocess PROPERTY
+      ENVIRONMENT "FORMSIM_DOCKER_OUT=${PROJECT_BINARY_DIR}/tests/docker-secure-out")
+    set_tests_properties(docker_formation_secure_matches_inprocess PROPERTIES
+      LABELS "docker;multiprocess;security" TIMEOUT 1200 RESOURCE_LOCK docker RUN_SERIAL TRUE)
     # The .deb (cpack -G DEB) installs on a clean Debian 12 container and runs the formation there.
     add_test(NAME docker_deb_installs_and_runs_on_clean_debian
              COMMAND bash -c "cd '${PROJECT_BINARY_DIR}' && '${CMAKE_CPACK_COMMAND}' -G DEB >cpack.log 2>&1 || { cat cpack.log; exit 1; }; '${PROJECT_SOURCE_DIR}/docker/test-deb.sh' '${PROJECT_BINARY_DIR}'"
