@@ -9,6 +9,9 @@
 #             one with the observer identity gets the run's group targets
 #   attacks   during a secure mixed run: formsim-probe attack without credentials (both vendors) and
 #             with vehicle-2's (both vendors): hash unchanged, exit 0, forgeries denied or rejected
+#   attacks_netns  the same attackers from another network namespace (a veth pair: another host);
+#             vehicle-2's attacker reads the run from there (so the path works), the one without
+#             credentials gets nothing; hash unchanged, exit 0
 #   badfiles  tampered permissions, a foreign CA's certificate: exit 2, one line naming the file
 #   pairing   Cyclone <-> Fast DDS authenticate when the Cyclone side has the smaller GUID, not else
 #
@@ -27,6 +30,11 @@ while (($#)); do
   esac
 done
 [[ -n "$case_name" && -d "$build" && -d "$source" && -n "$domain" ]] || { echo "secure.sh: need --case --build --source --domain" >&2; exit 2; }
+# attacks_netns runs in a network namespace of its own (unshare -rn: lo plus a veth to the attackers').
+if [[ "$case_name" == attacks_netns && -z "${FORMSIM_IN_NETNS:-}" ]]; then
+  exec unshare -rn env FORMSIM_IN_NETNS=1 bash -c 'ip link set lo up && exec bash "$@"' bash "$0" \
+    --case "$case_name" --build "$build" --source "$source" --domain "$domain"
+fi
 if [[ "$(ps -o sid= -p $$ | tr -d ' ')" != "$$" ]]; then
   exec setsid bash "$0" --case "$case_name" --build "$build" --source "$source" --domain "$domain"
 fi
@@ -129,6 +137,40 @@ EOF
 )
     echo "forged_source rejections counted by the formation: $forged"
     ((forged > 0)) || fail "vehicle-2's forged chief state / FAILED status not rejected as forged_source"
+    ;;
+  attacks_netns)
+    want=$(inproc_hash)
+    # The attackers' namespace: its own (unshare -n), joined to ours by a veth pair 10.77.0.1 <-> .2;
+    # their DDS configuration names our side as the discovery peer.
+    ip link add fsa type veth peer name fsb || fail "cannot make a veth pair"
+    ip addr add 10.77.0.1/24 dev fsa && ip link set fsa up
+    cp -r "$build/config" "$work/cfg" && sed -i 's/127\.0\.0\.1/10.77.0.1/' "$work/cfg/fastdds.xml" "$work/cfg/cyclonedds.xml"
+    secure_run run mixed --realtime --speed 40 & run=$!
+    unshare -n bash -c '
+      for i in $(seq 100); do ip link show fsb >/dev/null 2>&1 && break; sleep 0.05; done
+      ip link set lo up && ip addr add 10.77.0.2/24 dev fsb && ip link set fsb up || exit 1
+      sleep 1
+      # 14 s: the attackers outlive the run (about 10 s). One that leaves during the run from here
+      # was measured to stall the Cyclone vehicles 2 s (declared lost): docs/SECURITY.md, threat model.
+      for dds in fastdds cyclonedds; do
+        timeout 40 "$0" --dds "$dds" --dds-config "$1" --domain "$2" attack --duration 14 > "$3/none-$dds.txt" 2>&1 &
+        timeout 40 "$0" --dds "$dds" --dds-config "$1" --domain "$2" --security "$4" --identity vehicle-2 attack \
+          --duration 14 > "$3/v2-$dds.txt" 2>&1 &
+      done
+      wait' "$probe" "$work/cfg" "$domain" "$work" "$pki" & attackers=$!
+    # Move the veth end once the attackers' shell is in its own namespace (unshare may not be yet).
+    for i in $(seq 100); do [[ "$(readlink /proc/$attackers/ns/net)" != "$(readlink /proc/$$/ns/net)" ]] && break; sleep 0.05; done
+    ip link set fsb netns $attackers || fail "cannot move the veth end to the attackers' namespace"
+    wait $run || fail "secure run under attack exited $?"
+    wait $attackers || fail "attackers' namespace failed"
+    got=$(json "$work/run/summary.json" "d['telemetry_sha256']")
+    echo "under attack from another network namespace: telemetry_sha256 $got (in process $want)"
+    [[ "$got" == "$want" ]] || fail "hash changed under attack"
+    for dds in fastdds cyclonedds; do
+      grep -q '"attack":"eavesdrop","samples":0,' "$work/none-$dds.txt" || fail "$dds attacker without credentials eavesdropped"
+      grep -q '"attack":"eavesdrop","samples":[1-9]' "$work/v2-$dds.txt" || fail "$dds vehicle-2 attacker did not reach the run"
+      grep '"attack":"eavesdrop"' "$work/none-$dds.txt" "$work/v2-$dds.txt"
+    done
     ;;
   badfiles)
     cp -r "$pki" "$work/bad"
