@@ -5,6 +5,8 @@
 //         inject: formsim/run_control, formsim/group_targets (to follow a formation run)
 // Writes: the chosen topic (publish), formsim/participant_status (handshake);
 //         inject: forged formsim/vehicle_state and formsim/group_targets (apps/probe/inject.hpp)
+// attack: reads every topic, writes forged samples of every topic but truth (apps/probe/attack.hpp)
+// --security DIR --identity ID: DDS Security (docs/SECURITY.md); watch is receive's other name.
 //
 // Handshake (on by default): a receiver announces READY on the status topic once its reader matched
 // the expected writers; a publisher waits until its writer matched the expected readers AND that many
