@@ -93,7 +93,7 @@ if ((bad)); then
   done
 else
   sort "$work/pub.out" >"$work/expected"
-  grep -q '"rejected":{"schema_mismatch":0,"non_finite":0,"non_unit_vector":0,"unknown_id":0,"invalid_field":0,"duplicate_id":0,"tick_in_past":0,"tick_too_far_ahead":0}' \
+  grep -q '"rejected":{"schema_mismatch":0,"non_finite":0,"non_unit_vector":0,"unknown_id":0,"invalid_field":0,"duplicate_id":0,"tick_in_past":0,"tick_too_far_ahead":0,"forged_source":0}' \
     <<<"$summary" || { echo "unexpected rejections: $summary" >&2; fail=1; }
 fi
 n_expected=$(wc -l <"$work/expected")
