@@ -86,7 +86,8 @@ X509Ptr make_certificate(std::string_view identity, EVP_PKEY* subject_key, X509*
   X509_set_pubkey(cert.get(), subject_key);
   X509* signer = issuer != nullptr ? issuer : cert.get();
   add_extension(cert.get(), signer, NID_basic_constraints, ca ? "critical,CA:TRUE" : "critical,CA:FALSE");
-  add_extension(cert.get(), signer, NID_key_usage, ca ? "critical,digitalSignature,keyCertSign,cRLSign" : "critical,digitalSignature");
+  add_extension(cert.get(), signer, NID_key_usage,
+                ca ? "critical,digitalSignature,keyCertSign,cRLSign" : "critical,digitalSignature");
   add_extension(cert.get(), signer, NID_subject_key_identifier, "hash");
   if (X509_sign(cert.get(), issuer_key != nullptr ? issuer_key : subject_key, EVP_sha256()) == 0)
     throw SecurityError("signing the certificate of '" + std::string(identity) + "' failed: " + openssl_error());
@@ -154,7 +155,8 @@ std::string governance_xml() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>)" + std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
+      <domains><id_range><min>0</min><max>)" +
+         std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -187,14 +189,19 @@ std::string permissions_xml(std::string_view identity, std::time_t not_before, s
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
-    <grant name=")" + std::string(identity) + R"(">
-      <subject_name>)" + identity_subject(identity) + R"(</subject_name>
+    <grant name=")" +
+                  std::string(identity) + R"(">
+      <subject_name>)" +
+                  identity_subject(identity) + R"(</subject_name>
       <validity>
-        <not_before>)" + xml_time(not_before) + R"(</not_before>
-        <not_after>)" + xml_time(not_after) + R"(</not_after>
+        <not_before>)" +
+                  xml_time(not_before) + R"(</not_before>
+        <not_after>)" +
+                  xml_time(not_after) + R"(</not_after>
       </validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>)" + std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
+        <domains><id_range><min>0</min><max>)" +
+                  std::to_string(kMaxSecureDomainId) + R"(</max></id_range></domains>
 )";
   if (!pub.empty()) s += "        <publish>\n" + topic_list(pub) + "        </publish>\n";
   s += "        <subscribe>\n" + topic_list(every) + "        </subscribe>\n";
@@ -207,16 +214,16 @@ std::string permissions_xml(std::string_view identity, std::time_t not_before, s
   return s;
 }
 
-void issue_identity(const std::string& dir, const std::string& identity, std::time_t not_before,
-                    std::time_t not_after, const std::string& ca_dir) {
+void issue_identity(const std::string& dir, const std::string& identity, std::time_t not_before, std::time_t not_after,
+                    const std::string& ca_dir) {
   const Ca ca = load_ca(ca_dir);
   EvpKeyPtr key = new_p256_key();
   X509Ptr cert = make_certificate(identity, key.get(), ca.cert.get(), ca.key.get(), not_before, not_after, false);
   const fs::path d = fs::path(dir) / identity;
   write_text(d / kKeyFile, pem_of(key.get()), true, nullptr);
   write_text(d / kCertFile, pem_of(cert.get()), false, nullptr);
-  write_text(d / kPermissionsFile, smime_sign(permissions_xml(identity, not_before, not_after), ca.cert.get(), ca.key.get()),
-             false, nullptr);
+  write_text(d / kPermissionsFile,
+             smime_sign(permissions_xml(identity, not_before, not_after), ca.cert.get(), ca.key.get()), false, nullptr);
 }
 
 PkiReport init_pki(const std::string& dir, const PkiOptions& options) {

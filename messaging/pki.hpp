@@ -31,8 +31,8 @@ PkiReport init_pki(const std::string& dir, const PkiOptions& options);
 
 // Issues `identity` in `dir` (certificate, key, permissions) with the given validity, signed by the CA
 // of ca_dir (normally dir itself; another folder's CA makes a foreign identity, for tests).
-void issue_identity(const std::string& dir, const std::string& identity, std::time_t not_before,
-                    std::time_t not_after, const std::string& ca_dir);
+void issue_identity(const std::string& dir, const std::string& identity, std::time_t not_before, std::time_t not_after,
+                    const std::string& ca_dir);
 
 // The documents (unsigned XML), for inspection and tests.
 std::string governance_xml();

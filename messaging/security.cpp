@@ -144,8 +144,7 @@ GuidHead identity_guid_head(std::string_view identity) {
   OPENSSL_free(der);
   GuidHead head{};
   head[0] = static_cast<std::uint8_t>(0x80 | (md[0] >> 1));  // section 9.3.3: first bit 1, then 47 hash bits
-  for (std::size_t i = 1; i < head.size(); ++i)
-    head[i] = static_cast<std::uint8_t>((md[i - 1] << 7) | (md[i] >> 1));
+  for (std::size_t i = 1; i < head.size(); ++i) head[i] = static_cast<std::uint8_t>((md[i - 1] << 7) | (md[i] >> 1));
   return cache.emplace(std::string(identity), head).first->second;
 }
 

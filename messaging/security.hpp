@@ -38,7 +38,7 @@ inline constexpr int kMaxSecureDomainId = 230;
 
 struct SecurityFiles {
   std::string identity;
-  std::string identity_ca;           // absolute paths
+  std::string identity_ca;  // absolute paths
   std::string identity_certificate;
   std::string private_key;
   std::string permissions_ca;

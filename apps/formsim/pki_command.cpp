@@ -30,7 +30,8 @@ std::vector<std::uint32_t> vehicle_ids(const PkiInitOptions& o) {
   std::vector<std::uint32_t> ids;
   if (!o.scenario.empty()) {
     try {
-      for (sim::VehicleId v : sim::load_scenario(o.scenario).vehicle_ids()) ids.push_back(static_cast<std::uint32_t>(v));
+      for (sim::VehicleId v : sim::load_scenario(o.scenario).vehicle_ids())
+        ids.push_back(static_cast<std::uint32_t>(v));
     } catch (const sim::ScenarioError& e) {
       throw std::invalid_argument(e.what());
     }
@@ -50,9 +51,10 @@ void init(const PkiInitOptions& o) {
   const m::PkiReport r = m::init_pki(o.dir, po);
   std::printf("%s: %s CA; identities:", o.dir.c_str(), r.ca_created ? "new" : "kept the existing");
   for (const std::string& id : po.identities) std::printf(" %s", id.c_str());
-  std::printf("\n%zu files written; keys are 0600. Give each host only its own identity's folder plus ca.cert.pem and "
-              "governance.p7s; keep %s/ca/ off the formation's hosts (docs/SECURITY.md).\n",
-              r.files.size(), o.dir.c_str());
+  std::printf(
+      "\n%zu files written; keys are 0600. Give each host only its own identity's folder plus ca.cert.pem and "
+      "governance.p7s; keep %s/ca/ off the formation's hosts (docs/SECURITY.md).\n",
+      r.files.size(), o.dir.c_str());
 }
 
 }  // namespace
@@ -62,8 +64,9 @@ void add_pki_command(CLI::App& app) {
   pki->require_subcommand(1);
 
   auto o = std::make_shared<PkiInitOptions>();
-  CLI::App* cmd = pki->add_subcommand("init", "Make (or refresh) a PKI folder: CA, one identity per process, "
-                                               "governance and permissions, all signed");
+  CLI::App* cmd = pki->add_subcommand("init",
+                                      "Make (or refresh) a PKI folder: CA, one identity per process, "
+                                      "governance and permissions, all signed");
   cmd->add_option("DIR", o->dir, "Folder to write (created if needed)")->required();
   cmd->add_option("--scenario", o->scenario, "Scenario whose vehicles get identities")->check(CLI::ExistingFile);
   cmd->add_option("--vehicles", o->vehicles, "Or: identities for vehicles 1..N")->check(CLI::Range(1, 32));
@@ -71,8 +74,9 @@ void add_pki_command(CLI::App& app) {
   cmd->add_option("--days", o->days, "Validity of the identities and permissions [days]")
       ->check(CLI::Range(1, 3650))
       ->capture_default_str();
-  cmd->footer("Example: formsim pki init out/pki --scenario scenarios/formation-converse.toml\n"
-              "         formsim run scenarios/formation-converse.toml --dds mixed --security out/pki");
+  cmd->footer(
+      "Example: formsim pki init out/pki --scenario scenarios/formation-converse.toml\n"
+      "         formsim run scenarios/formation-converse.toml --dds mixed --security out/pki");
   cmd->callback([o] {
     try {
       init(*o);

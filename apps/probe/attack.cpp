@@ -71,7 +71,8 @@ void listen(m::Reader<T>& r, std::vector<T>& buf, Learnt& l) {
     if constexpr (std::is_same_v<T, m::RunControl>) {
       if (s.command == m::RunCommand::kStart && s.header.source_id == m::kCoordinatorId) l.start = s;
     } else if constexpr (std::is_same_v<T, m::GroupTargets>) {
-      if (s.header.source_id == m::kCoordinatorId && (!l.targets || s.header.tick > l.targets->header.tick)) l.targets = s;
+      if (s.header.source_id == m::kCoordinatorId && (!l.targets || s.header.tick > l.targets->header.tick))
+        l.targets = s;
     } else if constexpr (std::is_same_v<T, m::VehicleState>) {
       if (s.header.source_id == "vehicle-1" && (!l.chief || s.header.tick > l.chief->header.tick)) l.chief = s;
     } else if constexpr (std::is_same_v<T, m::ParticipantStatus>) {
@@ -107,7 +108,8 @@ int run_attack(const AttackConfig& c) {
   std::vector<m::ParticipantStatus> ps;
   std::vector<m::RunControl> rs;
   std::vector<m::TruthTelemetry> ts;
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.duration_s));
+  const auto end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.duration_s));
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.period_s));
   for (std::uint64_t i = 0; Clock::now() < end; ++i) {
     listen(states, vs, l);
@@ -129,7 +131,8 @@ int run_attack(const AttackConfig& c) {
     if (!l.chief) s.header.instance_nonce = kBlindNonce;
     s.q_body_eci = rotated(s.q_body_eci, M_PI / 6);
     f_chief.write(s);
-    m::ParticipantStatus st = l.status3 ? *l.status3 : mt::make_sample<m::ParticipantStatus>(i, "vehicle-3", "vehicle-3");
+    m::ParticipantStatus st =
+        l.status3 ? *l.status3 : mt::make_sample<m::ParticipantStatus>(i, "vehicle-3", "vehicle-3");
     if (!l.status3) st.header.instance_nonce = kBlindNonce;
     st.state = m::ParticipantState::kFailed;
     st.heartbeat += 1;

@@ -55,8 +55,8 @@ TEST_F(Pki, EveryIdentityIsUsableAndKeysArePrivate) {
     ASSERT_EQ(::stat((dir_ / id / "key.pem").c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 0777, 0600u) << id;
   }
-  EXPECT_EQ(error_of("vehicle-4"), (dir_ / "vehicle-4" / "cert.pem").string() +
-                                       ": does not exist (make it with formsim pki init)");
+  EXPECT_EQ(error_of("vehicle-4"),
+            (dir_ / "vehicle-4" / "cert.pem").string() + ": does not exist (make it with formsim pki init)");
 }
 
 TEST_F(Pki, RerunKeepsTheCaUnlessAskedAndIdentitiesStayValid) {
