@@ -233,10 +233,10 @@ PkiReport init_pki(const std::string& dir, const PkiOptions& options) {
   const std::time_t now = std::time(nullptr);
   // Valid from an hour ago: hosts whose clocks differ a little still accept each other.
   const std::time_t not_before = now - 3600;
-  const std::time_t not_after = now + options.validity_days * kDay;
+  const std::time_t not_after = now + std::time_t{options.validity_days} * kDay;
   if (options.new_ca || !fs::exists(d / kCaCertFile, ec) || !fs::exists(d / kCaKeyFile, ec)) {
     EvpKeyPtr key = new_p256_key();
-    X509Ptr cert = make_certificate("formsim CA", key.get(), nullptr, nullptr, not_before, now + 10 * 365 * kDay, true);
+    X509Ptr cert = make_certificate("formsim CA", key.get(), nullptr, nullptr, not_before, now + std::time_t{3650} * kDay, true);
     write_text(d / kCaKeyFile, pem_of(key.get()), true, &report);
     fs::permissions(d / "ca", fs::perms::owner_all, ec);
     write_text(d / kCaCertFile, pem_of(cert.get()), false, &report);
