@@ -196,8 +196,10 @@ EOF
       timeout 30 "$probe" --dds cyclonedds --domain "$domain" --timeout 10 --security "$pki" --identity "$1" \
         receive --type vehicle_state --expect 1 --no-handshake > "$work/recv-$1.txt" 2>&1 & local r=$!
       timeout 30 "$probe" --dds fastdds --domain "$domain" --timeout 10 --security "$pki" --identity "$2" --name "$2" \
-        publish --type vehicle_state --ids "$2" --count 200 --period 0.05 --no-handshake > /dev/null 2>&1 &
-      wait $r
+        publish --type vehicle_state --ids "$2" --count 200 --period 0.05 --no-handshake > /dev/null 2>&1 & local w=$!
+      wait $r; local code=$?
+      kill "$w" 2>/dev/null; wait "$w" 2>/dev/null  # gone before the next pair starts
+      return $code
     }
     pair vehicle-3 vehicle-1; lower=$?
     pair vehicle-1 vehicle-2; higher=$?
