@@ -19,7 +19,10 @@ if(_sec_veth_rc EQUAL 0)
   add_test(NAME security_attacks_netns
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/secure.sh --case attacks_netns --build ${PROJECT_BINARY_DIR}
                    --source ${PROJECT_SOURCE_DIR} --domain ${_sec_domain})
-  set_tests_properties(security_attacks_netns PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
+  # Alone: with another formation and its attackers beside it on 2 cores, vehicle-2's attacker from
+  # the other namespace has stalled this formation (a reader that a compromised key may run slowing
+  # the reliable writers; docs/SECURITY.md, threat model). Alone it passed every time.
+  set_tests_properties(security_attacks_netns PROPERTIES LABELS "multiprocess;security" TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   message(STATUS "formsim: no veth pairs in a user network namespace here; security_attacks_netns is not registered")
 endif()
