@@ -781,7 +781,8 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = formsim::process::parse_command_line(app, argc, argv, program)) return *code;
   m::install_stop_signals();
   const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
-  if (!sc || !formsim::process::load_security(c, std::string(m::kCoordinatorId), program) ||
+  const std::string identity(c.standby ? m::kStandbyCoordinatorIdentity : m::kCoordinatorId);
+  if (!sc || !formsim::process::load_security(c, identity, program) ||
       !formsim::process::create_output_dirs(c, program))
     return kExitBadInput;
   // The first coordinator on --out owns its outputs; a standby claims them when it takes over (loop()).
@@ -798,6 +799,7 @@ int main(int argc, char** argv) {
       so.scenario_digest = m::scenario_digest(sim::sha256_hex_of_file(c.scenario), sc->seed);
       so.startup_timeout_s = c.startup_timeout_s;
       so.quiet = c.quiet;
+      so.security = c.security_files;
       if (const std::optional<int> code = formsim::coordinator_process::stand_by(so, lock)) return *code;
       resume = sim::read_journal(so.journal);  // read now: the active coordinator is gone
     }

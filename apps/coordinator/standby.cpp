@@ -35,6 +35,7 @@ std::optional<int> stand_by(const StandbyOptions& o, std::optional<sim::JournalL
   m::ParticipantOptions po;
   po.name = "coordinator-standby";
   po.config_dir = o.dds_config;
+  po.security = o.security;  // a plain participant would not hear the secure run's statuses
   m::Participant participant = m::Participant::create(*m::parse_vendor(o.vendor), o.domain, po);
   m::Presence presence(participant, m::Id("coordinator-standby"), m::ParticipantRole::kCoordinator);  // never announces
   const m::Id active_id{std::string(m::kCoordinatorId)};

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "messaging/security.hpp"
 #include "sim/journal.hpp"
 
 namespace formsim::coordinator_process {
@@ -20,6 +21,7 @@ struct StandbyOptions {
   std::uint64_t scenario_digest = 0;
   double startup_timeout_s = 30.0;
   bool quiet = false;
+  std::optional<messaging::SecurityFiles> security;  // --security: the standby's identity
 };
 
 // Returns when this process must take over (nullopt; `lock` then holds the journal's lock, to be

@@ -530,8 +530,9 @@ class Launch {
 // only when the Cyclone side starts the handshake, i.e. has the smaller GUID. The GUID begins with
 // the hash of the identity's subject (messaging::identity_guid_head), so the identities are sorted by
 // it and the lower half runs Cyclone, the upper half Fast DDS: every cross-vendor pair works.
-std::string secure_mixed_vendor(const sim::Scenario& sc, const std::string& identity) {
+std::string secure_mixed_vendor(const sim::Scenario& sc, bool with_standby, const std::string& identity) {
   std::vector<messaging::GuidHead> heads{messaging::identity_guid_head("coordinator")};
+  if (with_standby) heads.push_back(messaging::identity_guid_head(std::string(messaging::kStandbyCoordinatorIdentity)));
   for (const auto& v : sc.vehicles) heads.push_back(messaging::identity_guid_head("vehicle-" + std::to_string(v.id)));
   std::sort(heads.begin(), heads.end());
   const messaging::GuidHead mine = messaging::identity_guid_head(identity);
@@ -539,18 +540,24 @@ std::string secure_mixed_vendor(const sim::Scenario& sc, const std::string& iden
   return rank < heads.size() / 2 ? "cyclonedds" : "fastdds";
 }
 
-std::string vendor_of(const LauncherOptions& o, const sim::Scenario& sc, bool coordinator, std::size_t vehicle_index) {
+// `coordinator`: 0 a vehicle (vehicle_index), 1 the coordinator, 2 the standby coordinator.
+std::string vendor_of(const LauncherOptions& o, const sim::Scenario& sc, int coordinator, std::size_t vehicle_index) {
   if (o.dds != "mixed") return o.dds;
-  if (!o.security.empty())
-    return secure_mixed_vendor(sc, coordinator ? "coordinator" : "vehicle-" + std::to_string(sc.vehicles[vehicle_index].id));
+  if (!o.security.empty()) {
+    const std::string identity = coordinator == 2   ? std::string(messaging::kStandbyCoordinatorIdentity)
+                                 : coordinator == 1 ? std::string("coordinator")
+                                                    : "vehicle-" + std::to_string(sc.vehicles[vehicle_index].id);
+    return secure_mixed_vendor(sc, o.standby_coordinator, identity);
+  }
   if (coordinator) return "fastdds";
   return vehicle_index % 2 == 0 ? "cyclonedds" : "fastdds";
 }
 
 // Every process's identity must be usable before anything starts: "<file>: <reason>", exit 2.
-void check_identities(const sim::Scenario& sc, const std::string& dir) {
+void check_identities(const sim::Scenario& sc, const std::string& dir, bool with_standby) {
   try {
     messaging::load_security_files(dir, "coordinator");
+    if (with_standby) messaging::load_security_files(dir, std::string(messaging::kStandbyCoordinatorIdentity));
     for (const auto& v : sc.vehicles) messaging::load_security_files(dir, "vehicle-" + std::to_string(v.id));
   } catch (const messaging::SecurityError& e) {
     throw std::invalid_argument(std::string("--security: ") + e.what());
@@ -645,7 +652,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     if (o.domain > messaging::kMaxSecureDomainId)
       throw std::invalid_argument("--domain: " + std::to_string(o.domain) + " with --security: secure domains are 0.." +
                                   std::to_string(messaging::kMaxSecureDomainId) + " (docs/SECURITY.md)");
-    check_identities(sc, o.security);
+    check_identities(sc, o.security, o.standby_coordinator);
   }
   const DomainLock domain(o.domain);
   const fs::path out(out_dir);
@@ -672,7 +679,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
   for (int standby = 0; standby <= (o.standby_coordinator ? 1 : 0); ++standby) {
     Child c;
     c.name = standby ? "coordinator-standby" : "coordinator";
-    c.vendor = vendor_of(o, sc, true, 0);
+    c.vendor = vendor_of(o, sc, standby ? 2 : 1, 0);
     c.argv = {coordinator_exe};
     common(c.argv, c.vendor);
     c.argv.insert(c.argv.end(), {"--progress", "--loss-timeout", exact(o.loss_timeout_s)});
@@ -687,7 +694,7 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
     Child c;
     c.name = "vehicle-" + std::to_string(sc.vehicles[i].id);
     c.vehicle = true;
-    c.vendor = vendor_of(o, sc, false, i);
+    c.vendor = vendor_of(o, sc, 0, i);
     c.argv = {vehicle_exe, "--id", std::to_string(sc.vehicles[i].id)};
     common(c.argv, c.vendor);
     // The coordinator declares a loss after loss_timeout; a vehicle gives up on a silent coordinator later.
