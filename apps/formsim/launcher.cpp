@@ -627,7 +627,7 @@ void add_launcher_options(CLI::App& run, LauncherOptions& o) {
       ->group(group);
   run.add_option("--restart-grace", o.restart_grace_s,
                  "With --restart-on-crash: how much longer than the loss timeout the coordinator waits for a restarting vehicle [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive_finite())
       ->capture_default_str()
       ->group(group);
   run.add_flag("--standby-coordinator", o.standby_coordinator,

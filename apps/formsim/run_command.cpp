@@ -239,7 +239,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--sweep", o->sweep, "KEY=v1,v2,...: the Monte-Carlo set once per value, one table (OUT/sweep-<i>/seed-<N>/)");
   cmd->add_option("--progress-interval", o->progress_interval_s,
                   "Seconds between progress lines when stdout is not a terminal (-q: none)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(cli::positive_finite(true))->capture_default_str();
   cmd->add_option("--shard", o->shard, "I/N: run only the I-th of N disjoint parts of the set or sweep ('formsim merge' joins them)");
 
   cmd->add_option("--max-telemetry-gb", o->max_telemetry_gb,

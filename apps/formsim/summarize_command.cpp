@@ -76,7 +76,7 @@ void add_summarize_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output directory of the run (holds telemetry/)")->required();
   cmd->add_option("--dds", o->dds, "What to record as the DDS setting: fastdds, cyclonedds, mixed or none");
   cmd->add_option("--processes", o->processes, "Number of processes the run used")->check(CLI::PositiveNumber);
-  cmd->add_option("--wall-s", o->wall_s, "Wall-clock duration of the run [s], if known")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--wall-s", o->wall_s, "Wall-clock duration of the run [s], if known")->check(cli::positive_finite(true));
   cmd->add_option("--seed", o->seed, "The seed the processes used, if not the scenario's")
       ->transform(cli::decimal_range(0, INT64_MAX));
   cmd->add_option("--set", o->sets, "KEY=VALUE: the --set overrides the run had (repeatable)")->take_all()->allow_extra_args(false);

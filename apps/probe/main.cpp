@@ -451,9 +451,9 @@ int main(int argc, char** argv) {
   CLI::App* attack = app.add_subcommand(
       "attack", "Mount issue 11's attacks on a running formation for --duration seconds (eavesdrop, forged targets, "
                 "chief state, FAILED status, ABORT, START); one JSON line per attack; see apps/probe/attack.hpp");
-  attack->add_option("--duration", attack_config.duration_s, "Seconds to attack")->check(CLI::PositiveNumber)->capture_default_str();
+  attack->add_option("--duration", attack_config.duration_s, "Seconds to attack")->check(formsim::cli::positive_finite())->capture_default_str();
   attack->add_option("--period", attack_config.period_s, "Seconds between two rounds of forgeries")
-      ->check(CLI::PositiveNumber)
+      ->check(formsim::cli::positive_finite())
       ->capture_default_str();
 
   formsim::probe::InjectConfig inject_config;
