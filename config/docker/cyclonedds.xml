@@ -9,7 +9,7 @@
     </General>
     <!-- loss repair: as config/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets") -->
     <Internal>
-      <HeartbeatInterval min="200 us" minsched="200 us" max="100 ms">200 us</HeartbeatInterval>
+      <HeartbeatInterval min="500 us" minsched="500 us" max="100 ms">500 us</HeartbeatInterval>
       <NackDelay>0 ms</NackDelay>
     </Internal>
   </Domain>
