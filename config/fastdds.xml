@@ -26,5 +26,11 @@
         </builtin>
       </rtps>
     </participant>
+    <!-- loss repair: the lockstep writers' heartbeat period (docs/LOCKSTEP.md "Lost packets") -->
+    <data_writer profile_name="formsim_lockstep">
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
   </profiles>
 </dds>

@@ -113,13 +113,12 @@ inline constexpr QosProfile kStateQos{
 // instance. The lockstep keeps at most two samples per instance in flight, so 16 leaves room for a
 // few forged samples of the same key (rejected by validation) without evicting a genuine one. At
 // most 64 instances: 32 vehicles plus room for samples naming unknown ids (rejected, counted).
-// Heartbeat 0.5 ms: the lockstep writes one sample and then waits for the answer, so a lost sample is
-// noticed only at the writer's next heartbeat (docs/LOCKSTEP.md "Lost packets"; Cyclone's 0.5 ms is in
-// config/cyclonedds.xml). Each heartbeat is sent only while something is unacknowledged.
+// Heartbeat 20 ms on loopback (nothing is lost there); a configuration folder for several hosts sets
+// 0.5 ms in fastdds.xml (profile formsim_lockstep, docs/LOCKSTEP.md "Lost packets").
 inline constexpr QosProfile kLockstepQos{
     "lockstep", Reliability::kReliable, 100'000'000, Durability::kTransientLocal, HistoryKind::kKeepLast, 16,
     16 * 64, 64, 16, LivelinessKind::kAutomatic, kInfinite, kInfinite, 0, kInfinite,
-    Ownership::kShared, DestinationOrder::kByReceptionTimestamp, 500'000};
+    Ownership::kShared, DestinationOrder::kByReceptionTimestamp, 20'000'000};
 
 // Evaluation telemetry: as "state", deeper so a recorder may fall behind by up to 64 ticks.
 inline constexpr QosProfile kTelemetryQos{

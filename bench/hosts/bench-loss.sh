@@ -42,6 +42,12 @@ shorten() {  # shorten FILE SECONDS -> a copy of the scenario FILE lasting SECON
 inproc=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["telemetry_sha256"])' "$work/inproc/summary.json")
 echo "in-process telemetry_sha256 $inproc; load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
+rt_inproc=""
+if [[ -n "$rt" ]]; then
+  rts=$(shorten "$scenario" "$rt")
+  "$build/apps/formsim/formsim" run "$rts" --inprocess --out "$work/inproc-rt" --no-plots >/dev/null
+  rt_inproc=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["telemetry_sha256"])' "$work/inproc-rt/summary.json")
+fi
 results="$work/results.jsonl"
 for dds in $vendors; do
   for loss in $losses; do
@@ -50,23 +56,22 @@ for dds in $vendors; do
   done
   if [[ -n "$rt" ]]; then
     max_loss=$(tr ' ' '\n' <<<"$losses" | sort -n | tail -n 1)
-    rts=$(shorten "$scenario" "$rt")
     line=$(bash tests/hosts/hosts.sh --build "$build" --scenario "$rts" --dds "$dds" --loss "$max_loss" --realtime --speed 1 \
       --out "$work/$dds-$max_loss-rt")
     echo "$line" | sed 's/^{/{"realtime": true, /' | tee -a "$results"
   fi
 done
 
-python3 - "$results" "$inproc" <<'EOF'
+python3 - "$results" "$inproc" "$rt_inproc" <<'EOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-inproc = sys.argv[2]
+inproc, rt_inproc = sys.argv[2], sys.argv[3]
 free = {r["dds"]: r["ticks_per_s"] for r in rows if r["loss_percent"] == 0 and not r.get("realtime")}
 print(f"{'dds':<11} {'loss %':>6} {'ticks/s':>9} {'x loss-free':>11} {'same hash':>9} {'losses':>6} {'p99 ms':>7}")
 for r in rows:
     tps = r["ticks_per_s"] or 0.0
     ratio = tps / free[r["dds"]] if free.get(r["dds"]) and not r.get("realtime") else float("nan")
     p99 = r.get("lateness_p99_ms")
-    print(f"{r['dds']:<11} {r['loss_percent']:>6} {tps:>9.1f} {ratio:>11.3f} {str(r['telemetry_sha256'] == inproc):>9} "
+    print(f"{r['dds']:<11} {r['loss_percent']:>6} {tps:>9.1f} {ratio:>11.3f} {str(r['telemetry_sha256'] == (rt_inproc if r.get('realtime') else inproc)):>9} "
           f"{len(r['losses']):>6} {('%.1f' % p99) if p99 is not None else '-':>7}" + ("  (real time, 10 Hz)" if r.get("realtime") else ""))
 EOF

@@ -7,7 +7,9 @@
       <Interfaces><NetworkInterface autodetermine="true"/></Interfaces>
       <AllowMulticast>true</AllowMulticast>
     </General>
-    <!-- loss repair: as config/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets") -->
+    <!-- loss repair between hosts (docs/LOCKSTEP.md "Lost packets"): a writer with unacknowledged
+         data heartbeats every 0.5 ms (default 100 ms), a reader NACKs what is missing at once
+         (default 100 ms) -->
     <Internal>
       <HeartbeatInterval min="500 us" minsched="500 us" max="100 ms">500 us</HeartbeatInterval>
       <NackDelay>0 ms</NackDelay>

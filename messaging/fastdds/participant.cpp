@@ -202,8 +202,10 @@ class FastWriter final : public WriterBackend, private dds::DataWriterListener {
  public:
   FastWriter(std::shared_ptr<FastParticipant> participant, const QosProfile& qos)
       : participant_(std::move(participant)) {
+    dds::DataWriterQos wq = fastdds::writer_qos(qos);
+    fastdds::apply_configured_times(*participant_->publisher(), qos, wq);
     writer_ = participant_->publisher()->create_datawriter(
-        participant_->topic<T>(), fastdds::writer_qos(qos), this,
+        participant_->topic<T>(), wq, this,
         dds::StatusMask::publication_matched() << dds::StatusMask::offered_incompatible_qos());
     if (writer_ == nullptr) {
       throw std::runtime_error("Fast DDS could not create a writer on " + std::string(TopicTraits<T>::kTopicName) +

@@ -1,3 +1,5 @@
+#include <string_view>
+
 #include "messaging/fastdds/qos.hpp"
 
 namespace formsim::messaging::fastdds {
@@ -98,6 +100,13 @@ dds::DataWriterQos writer_qos(const QosProfile& p) {
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   set_loss_repair(q, p);
   return q;
+}
+
+void apply_configured_times(const dds::Publisher& publisher, const QosProfile& p, dds::DataWriterQos& q) {
+  if (std::string_view(p.name) != "lockstep") return;  // only the lockstep profile is configurable
+  dds::DataWriterQos configured;
+  if (publisher.get_datawriter_qos_from_profile("formsim_lockstep", configured) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    q.reliable_writer_qos().times.heartbeatPeriod = configured.reliable_writer_qos().times.heartbeatPeriod;
 }
 
 dds::DataReaderQos reader_qos(const QosProfile& p) {

@@ -6,21 +6,23 @@
 #
 #   hosts.sh --build BUILD --scenario FILE --dds cyclonedds|fastdds|mixed --out DIR
 #            [--loss PERCENT] [--cut HOST@SECONDS:DURATION] [--realtime --speed X] [--loss-timeout S]
-#            [--timeout S] [--domain D]
+#            [--timeout S] [--domain D] [--no-loss-repair]
 #
 # HOST is `coordinator` or `vehicle-N`. Loss is dropped on each host's INPUT hook (nftables
 # `numgen random mod 100 < P drop`): a packet lost in transit. An output-hook drop would make
 # sendto() fail, which the stacks handle differently from a loss on the wire. A cut drops
 # everything the host receives and everything the others receive from it (input hooks too), for
 # DURATION seconds from SECONDS after the coordinator started its loop, then lifts it.
-# Fast DDS runs over UDP only here (no shared memory between hosts).
+# Fast DDS runs over UDP only here (no shared memory between hosts). The generated configuration is
+# the multi-host one: loss repair on (as config/docker/), or the vendors' defaults with
+# --no-loss-repair (Fast DDS lockstep heartbeat 20 ms, as on loopback).
 #
 # Prints one JSON line: ticks, ticks_per_s (the coordinator's loop), telemetry_sha256 (formsim
 # summarize), losses, the realtime lateness p99 and the processes' exit codes. Needs root (ip netns,
 # nft); run it inside `unshare --net` or not, it touches only namespaces it made (names fsh<pid>-*).
 set -uo pipefail
 
-build="" scenario="" dds="" out="" loss=0 cut="" realtime=0 speed=1 loss_timeout=2 tmo=300 domain=0
+build="" scenario="" dds="" out="" loss=0 cut="" realtime=0 speed=1 loss_timeout=2 tmo=300 domain=0 repair=1
 while (($#)); do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -34,6 +36,7 @@ while (($#)); do
     --loss-timeout) loss_timeout=$2; shift 2 ;;
     --timeout) tmo=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
+    --no-loss-repair) repair=0; shift ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "hosts.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -104,8 +107,8 @@ mkdir -p "$cfg"
   echo '  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>7</MaxAutoParticipantIndex><Peers>'
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "    <Peer address=\"$(addr "$i")\"/>"; done
   echo '  </Peers></Discovery>'
-  # The shipped file's loss repair settings (config/cyclonedds.xml), copied as they are.
-  sed -n '/<!-- loss repair -->/,/<!-- \/loss repair -->/p' "$build/config/cyclonedds.xml"
+  # Loss repair between hosts, as config/docker/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets").
+  ((repair)) && echo '  <Internal><HeartbeatInterval min="500 us" minsched="500 us" max="100 ms">500 us</HeartbeatInterval><NackDelay>0 ms</NackDelay></Internal>'
   echo '</Domain></CycloneDDS>'
 } >"$cfg/cyclonedds.xml"
 {
@@ -117,6 +120,8 @@ mkdir -p "$cfg"
   echo '    <userTransports><transport_id>formsim_udp</transport_id></userTransports><builtin><initialPeersList>'
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "      <locator><udpv4><address>$(addr "$i")</address></udpv4></locator>"; done
   echo '    </initialPeersList></builtin></rtps></participant>'
+  # Loss repair between hosts, as config/docker/fastdds.xml: the lockstep writers' heartbeat period.
+  echo "  <data_writer profile_name=\"formsim_lockstep\"><times><heartbeatPeriod><sec>0</sec><nanosec>$( ((repair)) && echo 500000 || echo 20000000)</nanosec></heartbeatPeriod></times></data_writer>"
   echo '</profiles></dds>'
 } >"$cfg/fastdds.xml"
 
