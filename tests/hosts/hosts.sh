@@ -11,8 +11,9 @@
 # HOST is `coordinator` or `vehicle-N`. Loss is dropped on each host's INPUT hook (nftables
 # `numgen random mod 100 < P drop`): a packet lost in transit. An output-hook drop would make
 # sendto() fail, which the stacks handle differently from a loss on the wire. A cut drops
-# everything the host receives and everything the others receive from it (input hooks too), for
-# DURATION seconds from SECONDS after the coordinator started its loop, then lifts it.
+# everything to and from the host on the bridge, for
+# DURATION seconds from SECONDS after the coordinator started its loop, then lifts it (a filter on
+# the bridge, so the packets are lost in transit both ways).
 # Fast DDS runs over UDP only here (no shared memory between hosts). The generated configuration is
 # the multi-host one: loss repair on (as config/docker/), or the vendors' defaults with
 # --no-loss-repair (Fast DDS lockstep heartbeat 20 ms, as on loopback).
@@ -150,16 +151,20 @@ if [[ -n "$cut" ]]; then
     ((c >= 0)) || { echo "hosts.sh: --cut: no host $cut_host" >&2; exit 0; }
     until grep -q '^progress' "$work/coordinator.out" 2>/dev/null; do sleep 0.05; kill -0 "$co" 2>/dev/null || exit 0; done
     sleep "$cut_at"
-    ip netns exec "$p-h$c" nft add rule inet formsim_hosts input iifname eth0 drop
-    for ((i = 0; i < ${#hosts[@]}; i++)); do
-      ((i == c)) || ip netns exec "$p-h$i" nft add rule inet formsim_hosts input ip saddr "$(addr "$c")" drop
-    done
+    # One nftables transaction on the bridge cuts both directions at once (in transit: the host's
+    # sendto() still succeeds); deleting the table reconnects it.
+    ip netns exec "$p-hub" nft -f - <<EOT
+table bridge formsim_cut {
+  chain forward {
+    type filter hook forward priority 0; policy accept;
+    iifname "v$c" drop
+    oifname "v$c" drop
+  }
+}
+EOT
     echo "cut $cut_host off at $(date +%s.%N)" >>"$out/hosts.log"
     sleep "$cut_for"
-    for ((i = 0; i < ${#hosts[@]}; i++)); do
-      ip netns exec "$p-h$i" nft flush chain inet formsim_hosts input
-      ip netns exec "$p-h$i" nft add rule inet formsim_hosts input iifname eth0 numgen random mod 100 "<" "$loss" drop
-    done
+    ip netns exec "$p-hub" nft delete table bridge formsim_cut
     echo "reconnected $cut_host at $(date +%s.%N)" >>"$out/hosts.log"
   ) &
   pids+=($!)
