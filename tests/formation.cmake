@@ -87,3 +87,10 @@ if(TARGET formation_unit_test)
   target_include_directories(formation_unit_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(formation_unit_test PRIVATE FORMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# No process of a run writes over another's outputs (a second launcher or coordinator on one --out).
+# Domain 99: the last of the formation tests' range, not taken by formsim_formation_test above.
+add_test(NAME formation_outputs_not_overwritten
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formation/outputs.sh --build ${PROJECT_BINARY_DIR}
+                 --source ${PROJECT_SOURCE_DIR} --domain 99)
+set_tests_properties(formation_outputs_not_overwritten PROPERTIES LABELS "multiprocess;formation" TIMEOUT 240)

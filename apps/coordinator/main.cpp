@@ -277,9 +277,6 @@ class CoordinatorProcess {
 
   // ---- the tick loop ----
   void loop() {
-    if (const long holder = formsim::cli::claim_output(c_.out, std::string(m::kCoordinatorId)); holder != 0)
-      throw Failure{kExitFailed, "another coordinator (process " + std::to_string(holder) + ") writes the outputs in " + c_.out +
-                                     "; give this one another --out"};
     if (node_) node_->open_telemetry(sim::coordinator_telemetry_path(c_.out));
     // Tick -1: every vehicle's beacon of tick 0, relayed to all in GroupTargets(-1).
     std::vector<sim::BeaconEmission> beacons;
@@ -633,7 +630,13 @@ int main(int argc, char** argv) {
   m::install_stop_signals();
   const std::optional<sim::Scenario> sc = formsim::process::load_run_scenario(c, program);
   if (!sc || !formsim::process::create_output_dirs(c, program)) return kExitBadInput;
-  formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId));  // the first coordinator on --out owns its outputs
+  // The first coordinator on --out owns its outputs; a second one leaves before it could race the first
+  // for the run (and then write over its telemetry and stats).
+  if (const long holder = formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId)); holder != 0) {
+    std::cerr << program << ": another coordinator (process " << holder << ") writes the outputs in " << c.out
+              << "; give this one another --out\n";
+    return kExitBadInput;
+  }
   try {
     CoordinatorProcess p(c, *sc);
     return p.run();
