@@ -68,7 +68,11 @@ cleanup() {
   sleep 0.5
   for q in "${pids[@]}"; do kill -KILL "$q" 2>/dev/null || true; done
   wait 2>/dev/null
-  for ((i = 0; i < ${#hosts[@]}; i++)); do ip netns del "$p-h$i" 2>/dev/null; done
+  # Whatever still runs on one of this run's hosts (a child `timeout` did not take with it) ends here.
+  for ((i = 0; i < ${#hosts[@]}; i++)); do
+    for q in $(ip netns pids "$p-h$i" 2>/dev/null); do kill -KILL "$q" 2>/dev/null; done
+    ip netns del "$p-h$i" 2>/dev/null
+  done
   ip netns del "$p-hub" 2>/dev/null
   rm -rf "$work"
 }
