@@ -114,7 +114,7 @@ inline constexpr QosProfile kStateQos{
 // few forged samples of the same key (rejected by validation) without evicting a genuine one. At
 // most 64 instances: 32 vehicles plus room for samples naming unknown ids (rejected, counted).
 // Heartbeat 20 ms on loopback (nothing is lost there); a configuration folder for several hosts sets
-// 0.5 ms in fastdds.xml (profile formsim_lockstep, docs/LOCKSTEP.md "Lost packets").
+// 0.2 ms in fastdds.xml (profile formsim_lockstep, docs/LOCKSTEP.md "Lost packets").
 inline constexpr QosProfile kLockstepQos{
     "lockstep", Reliability::kReliable, 100'000'000, Durability::kTransientLocal, HistoryKind::kKeepLast, 16,
     16 * 64, 64, 16, LivelinessKind::kAutomatic, kInfinite, kInfinite, 0, kInfinite,

@@ -8,10 +8,10 @@
       <AllowMulticast>true</AllowMulticast>
     </General>
     <!-- loss repair between hosts (docs/LOCKSTEP.md "Lost packets"): a writer with unacknowledged
-         data heartbeats every 0.5 ms (default 100 ms), a reader NACKs what is missing at once
+         data heartbeats every 0.2 ms (default 100 ms), a reader NACKs what is missing at once
          (default 100 ms) -->
     <Internal>
-      <HeartbeatInterval min="500 us" minsched="500 us" max="100 ms">500 us</HeartbeatInterval>
+      <HeartbeatInterval min="200 us" minsched="200 us" max="100 ms">200 us</HeartbeatInterval>
       <NackDelay>0 ms</NackDelay>
     </Internal>
   </Domain>

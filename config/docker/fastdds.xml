@@ -21,7 +21,7 @@
     <!-- loss repair: the lockstep writers' heartbeat period (docs/LOCKSTEP.md "Lost packets") -->
     <data_writer profile_name="formsim_lockstep">
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>500000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>200000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
   </profiles>

@@ -21,7 +21,7 @@ eprosima::fastdds::dds::TopicQos topic_qos(const QosProfile& p);
 eprosima::fastdds::dds::DataWriterQos writer_qos(const QosProfile& p);
 // Loss repair (docs/LOCKSTEP.md "Lost packets"): the heartbeat period of the profile's writers as the
 // configuration folder sets it, a <data_writer profile_name="formsim_<profile>"> with <times> in
-// fastdds.xml (the shipped loopback file keeps 20 ms for lockstep; the multi-host files 0.5 ms); else
+// fastdds.xml (the shipped loopback file keeps 20 ms for lockstep; the multi-host files 0.2 ms); else
 // the profile's own.
 void apply_configured_times(const eprosima::fastdds::dds::Publisher& publisher, const QosProfile& p,
                             eprosima::fastdds::dds::DataWriterQos& q);

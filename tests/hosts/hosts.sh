@@ -113,7 +113,7 @@ mkdir -p "$cfg"
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "    <Peer address=\"$(addr "$i")\"/>"; done
   echo '  </Peers></Discovery>'
   # Loss repair between hosts, as config/docker/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets").
-  ((repair)) && echo '  <Internal><HeartbeatInterval min="500 us" minsched="500 us" max="100 ms">500 us</HeartbeatInterval><NackDelay>0 ms</NackDelay></Internal>'
+  ((repair)) && echo '  <Internal><HeartbeatInterval min="200 us" minsched="200 us" max="100 ms">200 us</HeartbeatInterval><NackDelay>0 ms</NackDelay></Internal>'
   echo '</Domain></CycloneDDS>'
 } >"$cfg/cyclonedds.xml"
 {
@@ -126,7 +126,7 @@ mkdir -p "$cfg"
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "      <locator><udpv4><address>$(addr "$i")</address></udpv4></locator>"; done
   echo '    </initialPeersList></builtin></rtps></participant>'
   # Loss repair between hosts, as config/docker/fastdds.xml: the lockstep writers' heartbeat period.
-  echo "  <data_writer profile_name=\"formsim_lockstep\"><times><heartbeatPeriod><sec>0</sec><nanosec>$( ((repair)) && echo 500000 || echo 20000000)</nanosec></heartbeatPeriod></times></data_writer>"
+  echo "  <data_writer profile_name=\"formsim_lockstep\"><times><heartbeatPeriod><sec>0</sec><nanosec>$( ((repair)) && echo 200000 || echo 20000000)</nanosec></heartbeatPeriod></times></data_writer>"
   echo '</profiles></dds>'
 } >"$cfg/fastdds.xml"
 
