@@ -399,9 +399,6 @@ class CoordinatorProcess {
 
   // ---- the tick loop ----
   void loop() {
-    if (const long holder = formsim::cli::claim_output(c_.out, std::string(m::kCoordinatorId)); holder != 0)
-      throw Failure{kExitFailed, "another coordinator (process " + std::to_string(holder) + ") writes the outputs in " + c_.out +
-                                     "; give this one another --out"};
     if (node_) node_->open_telemetry(sim::coordinator_telemetry_path(c_.out));
     std::vector<sim::BeaconEmission> beacons;
     std::int64_t first = resume_ ? replay_journal() : -1;
@@ -785,8 +782,15 @@ int main(int argc, char** argv) {
   if (!sc || !formsim::process::load_security(c, identity, program) ||
       !formsim::process::create_output_dirs(c, program))
     return kExitBadInput;
-  // The first coordinator on --out owns its outputs; a standby claims them when it takes over (loop()).
-  if (!c.standby) formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId));
+  // The first coordinator on --out owns its outputs; a second one leaves before it could race the first
+  // for the run (and then write over its telemetry and stats). A standby claims them when it takes over.
+  if (!c.standby) {
+    if (const long holder = formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId)); holder != 0) {
+      std::cerr << program << ": another coordinator (process " << holder << ") writes the outputs in " << c.out
+                << "; give this one another --out\n";
+      return kExitBadInput;
+    }
+  }
   try {
     std::optional<sim::JournalContents> resume;
     std::optional<sim::JournalLock> lock;  // held while this process is the active coordinator of a run
@@ -802,6 +806,11 @@ int main(int argc, char** argv) {
       so.security = c.security_files;
       if (const std::optional<int> code = formsim::coordinator_process::stand_by(so, lock)) return *code;
       resume = sim::read_journal(so.journal);  // read now: the active coordinator is gone
+      if (const long holder = formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId)); holder != 0) {
+        std::cerr << program << ": cannot take over: process " << holder << " still owns the coordinator's outputs in "
+                  << c.out << "\n";
+        return kExitFailed;
+      }
     }
     CoordinatorProcess p(c, *sc, std::move(resume));
     return p.run();

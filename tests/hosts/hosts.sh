@@ -6,21 +6,24 @@
 #
 #   hosts.sh --build BUILD --scenario FILE --dds cyclonedds|fastdds|mixed --out DIR
 #            [--loss PERCENT] [--cut HOST@SECONDS:DURATION] [--realtime --speed X] [--loss-timeout S]
-#            [--timeout S] [--domain D]
+#            [--timeout S] [--domain D] [--no-loss-repair]
 #
 # HOST is `coordinator` or `vehicle-N`. Loss is dropped on each host's INPUT hook (nftables
 # `numgen random mod 100 < P drop`): a packet lost in transit. An output-hook drop would make
 # sendto() fail, which the stacks handle differently from a loss on the wire. A cut drops
-# everything the host receives and everything the others receive from it (input hooks too), for
-# DURATION seconds from SECONDS after the coordinator started its loop, then lifts it.
-# Fast DDS runs over UDP only here (no shared memory between hosts).
+# everything to and from the host on the bridge, for
+# DURATION seconds from SECONDS after the coordinator started its loop, then lifts it (a filter on
+# the bridge, so the packets are lost in transit both ways).
+# Fast DDS runs over UDP only here (no shared memory between hosts). The generated configuration is
+# the multi-host one: loss repair on (as config/docker/), or the vendors' defaults with
+# --no-loss-repair (Fast DDS lockstep heartbeat 20 ms, as on loopback).
 #
 # Prints one JSON line: ticks, ticks_per_s (the coordinator's loop), telemetry_sha256 (formsim
 # summarize), losses, the realtime lateness p99 and the processes' exit codes. Needs root (ip netns,
 # nft); run it inside `unshare --net` or not, it touches only namespaces it made (names fsh<pid>-*).
 set -uo pipefail
 
-build="" scenario="" dds="" out="" loss=0 cut="" realtime=0 speed=1 loss_timeout=2 tmo=300 domain=0
+build="" scenario="" dds="" out="" loss=0 cut="" realtime=0 speed=1 loss_timeout=2 tmo=300 domain=0 repair=1
 while (($#)); do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -34,6 +37,7 @@ while (($#)); do
     --loss-timeout) loss_timeout=$2; shift 2 ;;
     --timeout) tmo=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
+    --no-loss-repair) repair=0; shift ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "hosts.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -64,7 +68,11 @@ cleanup() {
   sleep 0.5
   for q in "${pids[@]}"; do kill -KILL "$q" 2>/dev/null || true; done
   wait 2>/dev/null
-  for ((i = 0; i < ${#hosts[@]}; i++)); do ip netns del "$p-h$i" 2>/dev/null; done
+  # Whatever still runs on one of this run's hosts (a child `timeout` did not take with it) ends here.
+  for ((i = 0; i < ${#hosts[@]}; i++)); do
+    for q in $(ip netns pids "$p-h$i" 2>/dev/null); do kill -KILL "$q" 2>/dev/null; done
+    ip netns del "$p-h$i" 2>/dev/null
+  done
   ip netns del "$p-hub" 2>/dev/null
   rm -rf "$work"
 }
@@ -104,8 +112,8 @@ mkdir -p "$cfg"
   echo '  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>7</MaxAutoParticipantIndex><Peers>'
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "    <Peer address=\"$(addr "$i")\"/>"; done
   echo '  </Peers></Discovery>'
-  # The shipped file's loss repair settings (config/cyclonedds.xml), copied as they are.
-  sed -n '/<!-- loss repair -->/,/<!-- \/loss repair -->/p' "$build/config/cyclonedds.xml"
+  # Loss repair between hosts, as config/docker/cyclonedds.xml (docs/LOCKSTEP.md "Lost packets").
+  ((repair)) && echo '  <Internal><HeartbeatInterval min="200 us" minsched="200 us" max="100 ms">200 us</HeartbeatInterval><NackDelay>0 ms</NackDelay></Internal>'
   echo '</Domain></CycloneDDS>'
 } >"$cfg/cyclonedds.xml"
 {
@@ -117,6 +125,8 @@ mkdir -p "$cfg"
   echo '    <userTransports><transport_id>formsim_udp</transport_id></userTransports><builtin><initialPeersList>'
   for ((i = 0; i < ${#hosts[@]}; i++)); do echo "      <locator><udpv4><address>$(addr "$i")</address></udpv4></locator>"; done
   echo '    </initialPeersList></builtin></rtps></participant>'
+  # Loss repair between hosts, as config/docker/fastdds.xml: the lockstep writers' heartbeat period.
+  echo "  <data_writer profile_name=\"formsim_lockstep\"><times><heartbeatPeriod><sec>0</sec><nanosec>$( ((repair)) && echo 200000 || echo 20000000)</nanosec></heartbeatPeriod></times></data_writer>"
   echo '</profiles></dds>'
 } >"$cfg/fastdds.xml"
 
@@ -145,16 +155,20 @@ if [[ -n "$cut" ]]; then
     ((c >= 0)) || { echo "hosts.sh: --cut: no host $cut_host" >&2; exit 0; }
     until grep -q '^progress' "$work/coordinator.out" 2>/dev/null; do sleep 0.05; kill -0 "$co" 2>/dev/null || exit 0; done
     sleep "$cut_at"
-    ip netns exec "$p-h$c" nft add rule inet formsim_hosts input iifname eth0 drop
-    for ((i = 0; i < ${#hosts[@]}; i++)); do
-      ((i == c)) || ip netns exec "$p-h$i" nft add rule inet formsim_hosts input ip saddr "$(addr "$c")" drop
-    done
+    # One nftables transaction on the bridge cuts both directions at once (in transit: the host's
+    # sendto() still succeeds); deleting the table reconnects it.
+    ip netns exec "$p-hub" nft -f - <<EOT
+table bridge formsim_cut {
+  chain forward {
+    type filter hook forward priority 0; policy accept;
+    iifname "v$c" drop
+    oifname "v$c" drop
+  }
+}
+EOT
     echo "cut $cut_host off at $(date +%s.%N)" >>"$out/hosts.log"
     sleep "$cut_for"
-    for ((i = 0; i < ${#hosts[@]}; i++)); do
-      ip netns exec "$p-h$i" nft flush chain inet formsim_hosts input
-      ip netns exec "$p-h$i" nft add rule inet formsim_hosts input iifname eth0 numgen random mod 100 "<" "$loss" drop
-    done
+    ip netns exec "$p-hub" nft delete table bridge formsim_cut
     echo "reconnected $cut_host at $(date +%s.%N)" >>"$out/hosts.log"
   ) &
   pids+=($!)
