@@ -189,6 +189,19 @@ EOF
     echo "foreign CA: exit $code: $(cat "$work/foreign.txt")"
     ((code == 2)) && [[ $(wc -l < "$work/foreign.txt") == 1 ]] && grep -q "vehicle-1/cert.pem: not issued by the CA of this folder" \
       "$work/foreign.txt" || fail "foreign CA"
+    # An expired certificate: vehicle-1's own key and subject, signed by this folder's CA, valid until
+    # yesterday (openssl's command line: an independent issuer, not the project's pki code).
+    rm -rf "$work/bad" && cp -r "$pki" "$work/bad"
+    openssl x509 -x509toreq -in "$pki/vehicle-1/cert.pem" -signkey "$pki/vehicle-1/key.pem" -out "$work/v1.csr" \
+      > /dev/null 2>&1 || fail "openssl x509toreq"
+    openssl x509 -req -in "$work/v1.csr" -CA "$pki/ca.cert.pem" -CAkey "$pki/ca/ca.key.pem" -days -1 \
+      -copy_extensions copyall -out "$work/bad/vehicle-1/cert.pem" > /dev/null 2>&1 || fail "openssl x509 -req"
+    timeout 30 "$vehicle" --id 1 --scenario "$scen" --domain "$domain" --security "$work/bad" --out "$work/o" \
+      > /dev/null 2> "$work/expired.txt"
+    code=$?
+    echo "expired certificate: exit $code: $(cat "$work/expired.txt")"
+    ((code == 2)) && [[ $(wc -l < "$work/expired.txt") == 1 ]] && grep -q "vehicle-1/cert.pem: certificate has expired" \
+      "$work/expired.txt" || fail "expired certificate"
     ;;
   pairing)
     # GUID heads (security_test): vehicle-2 8c2c.. < vehicle-3 8eb7.. < vehicle-1 98be...
