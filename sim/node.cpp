@@ -8,6 +8,9 @@
 
 #include "coordinator/relative_attitude.hpp"
 #include "environment/constants.hpp"
+#include "environment/earth.hpp"
+#include "environment/igrf.hpp"
+#include "environment/time.hpp"
 #include "vehicle/triad.hpp"
 
 namespace formsim::sim {
@@ -153,6 +156,9 @@ struct VehicleNode::Impl {
   bool in_formation;
   SunEphemeris sun;
   environment::TimeScales epoch;  // of the scenario (Moon model)
+  // IGRF-14 at the scenario epoch (the residual-dipole torque); the secular variation over a run
+  // of hours is < 0.01 % of the field and is not followed.
+  std::optional<environment::IgrfField> igrf;
   vehicle::VehiclePlant plant;
   vehicle::SensorReadings readings;
   vehicle::PlantEnvironment env;
@@ -217,6 +223,7 @@ VehicleNode::Impl::Impl(const Scenario& sc, const VehicleSpec& v)
       wheels(plant.wheel_count()),
       active(v.estimator.attitude),
       qobs(v.estimator.qmethod) {
+  if (spec.plant.environment_torques.residual_dipole) igrf.emplace(environment::IgrfModel::igrf14().at(sc.epoch_utc));
   const EstimatorSpec& e = spec.estimator;
   if (e.attitude == AttitudeEstimator::kMekf) {
     Quaternion q0;
@@ -412,6 +419,10 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
   if (spec.plant.star_tracker.has_exclusions()) {
     for (const char* s : {"st_sun_angle_deg", "st_earth_limb_angle_deg", "st_moon_angle_deg"}) c.emplace_back(s);
   }
+  const vehicle::EnvironmentTorqueParams& et = spec.plant.environment_torques;  // opt-in: |τ| of each
+  if (et.srp) c.emplace_back("srp_torque_nm");
+  if (et.drag) c.emplace_back("drag_torque_nm");
+  if (et.residual_dipole) c.emplace_back("dipole_torque_nm");
   if (spec.orbit_telemetry) {
     for (const char* a : {"x", "y", "z"}) c.push_back(std::string("r_eci_") + a + "_m");
     for (VehicleId o : spec.separation_to) c.push_back("separation_" + std::to_string(o) + "_m");
@@ -478,6 +489,11 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
 
   m.env.r_sun_eci_m = r_sun;
   if (m.spec.plant.star_tracker.moon_exclusion_rad > 0.0) m.env.r_moon_eci_m = moon_position_eci_m(m.epoch, t);
+  if (m.igrf) {  // ECI taken as the GCRS (as for the Moon); the field in the ITRS at t
+    const Eigen::Matrix3d itrs_from_gcrs = environment::itrs_from_gcrs(environment::add_seconds(m.epoch.jd_tt, t),
+                                                                        environment::add_seconds(m.epoch.jd_ut1, t));
+    m.env.b_eci_t = m.igrf->field_eci_nT(x.r_eci_m, itrs_from_gcrs) * 1e-9;
+  }
   m.env.beacons.resize(in.beacons.size());
   for (std::size_t i = 0; i < in.beacons.size(); ++i)
     m.env.beacons[i] = vehicle::BeaconTarget{in.beacons[i].vehicle_id, vec(in.beacons[i].r_eci_m)};
@@ -637,6 +653,10 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
     row.push_back(e.earth_limb_angle_rad * kRadToDeg);
     row.push_back(e.moon_angle_rad * kRadToDeg);
   }
+  const vehicle::EnvironmentTorqueParams& et = m.spec.plant.environment_torques;  // those of tick k
+  if (et.srp) row.push_back(m.plant.environment_torques().srp.norm());
+  if (et.drag) row.push_back(m.plant.environment_torques().drag.norm());
+  if (et.residual_dipole) row.push_back(m.plant.environment_torques().dipole.norm());
   if (m.spec.orbit_telemetry) append_orbit_telemetry(row, m.spec, x.r_eci_m, in.beacons);
   if (m.csv) m.csv->row(row);
 

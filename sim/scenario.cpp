@@ -445,6 +445,32 @@ void read_orbit(const TableReader& v, VehicleSpec& spec) {
   spec.relative_orbit = true;
 }
 
+// [vehicle.disturbances]: the environment torques, each switched by itself (all off by default),
+// and the flat panels [[vehicle.disturbances.panel]] that SRP and drag act on.
+void read_disturbances(const TableReader& v, vehicle::EnvironmentTorqueParams& e) {
+  const auto t = v.table("disturbances");
+  if (!t) return;
+  e.srp = t->boolean("srp", false);
+  e.drag = t->boolean("drag", false);
+  e.drag_coefficient = positive(*t, "drag_coefficient", e.drag_coefficient);
+  e.residual_dipole = t->boolean("residual_dipole", false);
+  e.dipole_body_a_m2 = read_vec3(*t, "dipole_body_a_m2", Vec3::Zero());
+  for (const TableReader& pt : t->tables("panel")) {
+    vehicle::FlatPanel panel;
+    panel.normal_body = read_vec3(pt, "normal_body", panel.normal_body);
+    if (!(panel.normal_body.norm() > 0.0)) pt.fail("normal_body", "must be a non-zero vector");
+    panel.area_m2 = positive(pt, "area_m2", 1.0);
+    panel.centre_body_m = read_vec3(pt, "centre_body_m", Vec3::Zero());
+    panel.specular = non_negative(pt, "specular", 0.0);
+    panel.diffuse = non_negative(pt, "diffuse", 0.0);
+    if (panel.specular + panel.diffuse > 1.0) pt.fail("diffuse", "specular + diffuse must be <= 1");
+    pt.reject_unknown_keys();
+    e.panels.push_back(panel);
+  }
+  if ((e.srp || e.drag) && e.panels.empty()) t->fail("panel", "srp and drag need at least one [[vehicle.disturbances.panel]]");
+  t->reject_unknown_keys();
+}
+
 VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   VehicleSpec spec;
   const std::int64_t id = v.integer("id");
@@ -461,6 +487,7 @@ VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   d.disturbances.gravity_gradient = v.boolean("gravity_gradient", true);
   d.disturbances.constant_torque_body_nm = read_vec3(v, "constant_torque_body_nm", Vec3::Zero());
   d.gravity.j2 = v.boolean("j2", false);
+  read_disturbances(v, p.environment_torques);
   read_wheels(v, d);
   read_thrusters(v, p.thrusters);
   read_sensors(v, p);

@@ -4,7 +4,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "environment/atmosphere.hpp"
 #include "environment/constants.hpp"
+#include "environment/earth.hpp"
+#include "environment/eclipse.hpp"
 
 namespace formsim::vehicle {
 
@@ -67,6 +70,33 @@ Vec3 drag_torque_body_nm(const std::vector<FlatPanel>& panels, const Vec3& v_air
 
 Vec3 air_relative_velocity_eci_m_s(const Vec3& r_eci_m, const Vec3& v_eci_m_s) {
   return v_eci_m_s - Vec3(0.0, 0.0, environment::kEarthRotationRateRad_S).cross(r_eci_m);
+}
+
+void validate(const EnvironmentTorqueParams& p) {
+  validate(p.panels);
+  if ((p.srp || p.drag) && p.panels.empty()) throw std::invalid_argument("srp and drag need at least one panel");
+  if (!(p.drag_coefficient > 0.0 && std::isfinite(p.drag_coefficient)))
+    throw std::invalid_argument("drag_coefficient must be finite and > 0");
+  if (!p.dipole_body_a_m2.allFinite()) throw std::invalid_argument("dipole_body_a_m2 must be finite");
+}
+
+EnvironmentTorques environment_torques(const EnvironmentTorqueParams& p, const Quaternion& q_body_eci,
+                                       const Vec3& r_eci_m, const Vec3& v_eci_m_s, const Vec3& r_sun_eci_m,
+                                       const Vec3& b_eci_t) {
+  EnvironmentTorques t;
+  const Mat3 a = attitude_matrix(q_body_eci);
+  if (p.srp) {
+    const Vec3 to_sun = r_sun_eci_m - r_eci_m;
+    const double pressure = solar_pressure_n_m2(to_sun.norm(), environment::illuminated_fraction(r_eci_m, r_sun_eci_m));
+    if (pressure > 0.0) t.srp = srp_torque_body_nm(p.panels, a * to_sun.normalized(), pressure);
+  }
+  if (p.drag) {
+    // The height is the same in ECI and ECEF (a rotation about z): no Earth orientation needed.
+    const double rho = environment::exponential_density_kg_m3(environment::geodetic_from_ecef(r_eci_m).height_m);
+    t.drag = drag_torque_body_nm(p.panels, a * air_relative_velocity_eci_m_s(r_eci_m, v_eci_m_s), rho, p.drag_coefficient);
+  }
+  if (p.residual_dipole) t.dipole = dipole_torque_body_nm(p.dipole_body_a_m2, a * b_eci_t);
+  return t;
 }
 
 }  // namespace formsim::vehicle

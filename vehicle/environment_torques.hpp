@@ -50,4 +50,35 @@ inline Vec3 dipole_torque_body_nm(const Vec3& dipole_body_a_m2, const Vec3& b_bo
   return dipole_body_a_m2.cross(b_body_t);
 }
 
+// The disturbances a vehicle's dynamics apply, each switched on by itself (all off by default:
+// then nothing is evaluated and the dynamics are bit for bit those without this model).
+struct EnvironmentTorqueParams {
+  std::vector<FlatPanel> panels;          // the surfaces SRP and drag act on
+  bool srp = false;
+  bool drag = false;
+  double drag_coefficient = 2.2;          // C_D of a flat plate in free-molecular flow (Wertz §17.2)
+  bool residual_dipole = false;
+  Vec3 dipole_body_a_m2 = Vec3::Zero();
+  bool any() const { return srp || drag || residual_dipole; }
+};
+
+// Throws std::invalid_argument naming the parameter.
+void validate(const EnvironmentTorqueParams& p);
+
+struct EnvironmentTorques {
+  Vec3 srp = Vec3::Zero();
+  Vec3 drag = Vec3::Zero();
+  Vec3 dipole = Vec3::Zero();
+  Vec3 total() const { return srp + drag + dipole; }
+};
+
+// The torques (body axes) at one truth state: q_body_eci, r and v (ECI), the Sun (ECI, m; the
+// visible fraction of its disk from environment::illuminated_fraction gates SRP) and the field B
+// (ECI, T; only read when residual_dipole is on). Drag uses the exponential atmosphere at the
+// height above the WGS-84 ellipsoid and the air co-rotating with the Earth. A disturbance switched
+// off gives zero.
+EnvironmentTorques environment_torques(const EnvironmentTorqueParams& p, const Quaternion& q_body_eci,
+                                       const Vec3& r_eci_m, const Vec3& v_eci_m_s, const Vec3& r_sun_eci_m,
+                                       const Vec3& b_eci_t);
+
 }  // namespace formsim::vehicle

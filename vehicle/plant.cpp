@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "environment/eclipse.hpp"
 
@@ -23,6 +24,11 @@ const PlantParams& checked(const PlantParams& p) {
     throw std::invalid_argument("PlantParams.initial_state must be finite");
   if (!x.r_eci_m.allFinite() || x.r_eci_m.norm() <= 0.0)
     throw std::invalid_argument("PlantParams.initial_state.r_eci_m must be finite and non-zero");
+  try {
+    validate(p.environment_torques);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("PlantParams.environment_torques: ") + e.what());
+  }
   return p;
 }
 
@@ -58,6 +64,12 @@ bool VehiclePlant::sunlit(const Vec3& r_sun_eci_m) const {
 
 void VehiclePlant::sense(const PlantEnvironment& env, SensorReadings& out) {
   const Quaternion& q = x_.q_body_eci;
+  const EnvironmentTorqueParams& et = p_.environment_torques;
+  if (et.any()) {
+    if (et.residual_dipole && !env.b_eci_t.allFinite())
+      throw std::invalid_argument("PlantEnvironment.b_eci_t must be finite with the residual dipole on");
+    env_torques_ = vehicle::environment_torques(et, q, x_.r_eci_m, x_.v_eci_m_s, env.r_sun_eci_m, env.b_eci_t);
+  }
   out.sun = VectorReading{};
   out.earth = VectorReading{};
   out.star_tracker = StarTrackerReading{};
@@ -118,7 +130,9 @@ const DynamicsState& VehiclePlant::step(const ActuatorCommand& command) {
     for (int k = 0; k < n; ++k) applied_.wheel_duty_cycle[k] = wheel_model_.effective_duty(wheel_input[k]);
   }
   const Vec3 thruster_torque = thrusters_.update(command.thruster_torque_body_nm);
-  const DynamicsStepReport report = dynamics_.step(x_, wheel_input, thruster_torque);
+  // Off: the thruster torque alone, so that the bits are those without the model.
+  const DynamicsStepReport report = dynamics_.step(
+      x_, wheel_input, p_.environment_torques.any() ? Vec3(thruster_torque + env_torques_.total()) : thruster_torque);
 
   applied_.thruster_torque_body_nm = thruster_torque;
   applied_.wheel_torque_mean_nm = report.wheel_torque_mean_nm;

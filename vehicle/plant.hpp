@@ -14,8 +14,10 @@
 // kHorizonSensor, kStarTracker, kGyro, kGps, kBeaconSensor). Each enabled sensor draws a fixed count
 // of numbers per sense() call whether or not it has data (sensors.hpp, beacon.hpp: two per beacon
 // target given); a disabled sensor draws none. Equal seeds and inputs give equal bits.
-// step() takes no environment: the modelled disturbances (gravity gradient, a constant torque) need
-// only the truth; a radiation-pressure or drag model would add the Sun/atmosphere input there.
+// The gravity gradient and a constant torque need only the truth (inside the RK4 stages). The
+// environment torques (SRP, drag, residual dipole: environment_torques.hpp, each opt-in) need the
+// Sun and the field: sense(env) evaluates them at tick k's truth and step() holds them over Ts, like
+// the thruster torque (they change on the orbit's time scale, the attitude by < 0.01 rad per Ts).
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "environment/constants.hpp"
 #include "vehicle/beacon.hpp"
 #include "vehicle/dynamics.hpp"
+#include "vehicle/environment_torques.hpp"
 #include "vehicle/measurements.hpp"
 #include "vehicle/random.hpp"
 #include "vehicle/sensors.hpp"
@@ -54,6 +57,7 @@ struct PlantParams {
   GyroParams gyro;                    // sample_period_s must equal dynamics.period_s
   GpsParams gps;
   BeaconSensorParams beacon_sensor;
+  EnvironmentTorqueParams environment_torques;  // SRP, drag, residual dipole; all off by default
   DynamicsState initial_state;        // wheel_speed_rad_s may be left empty: all wheels at rest
 };
 
@@ -81,6 +85,8 @@ struct PlantEnvironment {
   std::vector<BeaconTarget> beacons;                    // other vehicles, ascending vehicle id
   // Moon (ECI, m) for the star tracker's Moon cone; NaN: no Moon model (the cone is not applied).
   Vec3 r_moon_eci_m = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  // Geomagnetic field at the vehicle (ECI, T) for the residual-dipole torque; NaN: none given.
+  Vec3 b_eci_t = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 class VehiclePlant {
@@ -99,8 +105,11 @@ class VehiclePlant {
   const Vec3& gyro_random_walk_rad_s() const { return gyro_.random_walk_rad_s(); }
   // Sun visible from the vehicle at the current truth, with params().sun_sensor.shadow (eclipse.hpp).
   bool sunlit(const Vec3& r_sun_eci_m) const;
+  // The environment torques evaluated by the last sense() and applied by the next step().
+  const EnvironmentTorques& environment_torques() const { return env_torques_; }
 
-  // Sensors sample the current truth. `out` is overwritten; its beacon vector's capacity is reused,
+  // Sensors sample the current truth (and the environment torques are evaluated there). Throws
+  // std::invalid_argument when the residual dipole is on and env.b_eci_t is not finite. `out` is overwritten; its beacon vector's capacity is reused,
   // so after the first call no heap allocation happens while the beacon count does not grow.
   void sense(const PlantEnvironment& env, SensorReadings& out);
   SensorReadings sense(const PlantEnvironment& env);
@@ -126,6 +135,7 @@ class VehiclePlant {
   std::int64_t tick_ = 0;
   AppliedActuation applied_;
   WheelVector last_wheel_torque_;
+  EnvironmentTorques env_torques_;
 };
 
 }  // namespace formsim::vehicle
