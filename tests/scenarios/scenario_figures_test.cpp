@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -362,6 +363,48 @@ TEST(Figures, StarTrackerBlindedExactlyInsideItsConesAndTheMekfRidesThrough) {
   EXPECT_EQ(blind, 1200);
   ASSERT_GT(n_before, 0);
   EXPECT_LT(std::sqrt(during / n_during), 1.5 * std::sqrt(before / n_before));
+}
+
+TEST(Figures, DisturbanceTorquesAt500KmHaveTheOrderOfMagnitudeOfSmad) {
+  // pointing-disturbances-leo.toml, one orbit at 500 km. Reference: Wertz & Larson, "Space Mission
+  // Analysis and Design" (3rd ed.), §11.1 Table 11-9, the worst-case estimates of a single surface:
+  //   SRP        T_s = Φ/c A_s (1 + q) cos i · L      (Φ = 1367 W/m², q = ρ_s + ρ_d, cos i = 1)
+  //   drag       T_a = ½ ρ C_D A V² · L               (V the circular speed, ρ at 500 km)
+  //   magnetic   T_m = D · 2M/R³                      (M = 7.8e15 T·m³, the field at the pole)
+  // with the scenario's largest face A = 0.8 m², the lever L = |(0, 0.05, 0.05)| m (the offset of
+  // the panels' centre) and |D| = 0.1·√3 A·m². ρ(500 km) = 6.967e-13 kg/m³ (Vallado Table 8-4,
+  // the model's own: its tests are against that table). Order of magnitude: the largest torque of
+  // the run must lie within a factor 3 of the estimate (half a decade): the six panels project up
+  // to 1.55× the largest face, the incidence and the field vary along the orbit. Seed 1, one run:
+  // SRP 3.2e-7 (estimate 3.4e-7), drag 3.1e-6 (2.5e-6), dipole 7.3e-6 (8.3e-6) N·m.
+  run("pointing-disturbances-leo");
+  const CsvTable t = read_csv((fs::path(out_dir("pointing-disturbances-leo", 1)) / "telemetry" / "vehicle-1.csv").string());
+  const std::vector<double> srp = t.column("srp_torque_nm"), drag = t.column("drag_torque_nm"),
+                            dipole = t.column("dipole_torque_nm"), sun = t.column("sun_valid");
+  const double lever = std::sqrt(0.05 * 0.05 + 0.05 * 0.05), r = 6378137.0 + 500e3;
+  const double v = std::sqrt(3.986004418e14 / r);
+  const double srp_smad = 1367.0 / 299792458.0 * 0.8 * (1.0 + 0.3) * lever;
+  const double drag_smad = 0.5 * 6.967e-13 * 2.2 * 0.8 * v * v * lever;
+  const double dipole_smad = 0.1 * std::sqrt(3.0) * 2.0 * 7.8e15 / (r * r * r);
+  const auto peak = [](const std::vector<double>& x) { return *std::max_element(x.begin(), x.end()); };
+  for (const auto& [name, sim, smad] : {std::tuple<const char*, double, double>{"srp", peak(srp), srp_smad},
+                                        {"drag", peak(drag), drag_smad},
+                                        {"dipole", peak(dipole), dipole_smad}}) {
+    EXPECT_GT(sim, smad / 3.0) << name << ": " << sim << " N·m, SMAD " << smad;
+    EXPECT_LT(sim, smad * 3.0) << name << ": " << sim << " N·m, SMAD " << smad;
+  }
+  // Eclipse-gated: SRP is zero on some ticks (the umbra of this orbit), and only where the Sun
+  // sensor is dark too (its threshold is half the disk: the penumbra counts as dark for it).
+  int umbra = 0;
+  for (std::size_t i = 0; i < srp.size(); ++i) {
+    if (srp[i] == 0.0) {
+      ++umbra;
+      EXPECT_EQ(sun[i], 0.0) << "tick " << i;
+    }
+  }
+  EXPECT_GT(umbra, 0);
+  // The controller holds the attitude under the disturbances (wheel-only pointing, Table 4 scale).
+  EXPECT_LT(metric(run("pointing-disturbances-leo"), "pointing_error_rms_deg"), 0.01);
 }
 
 TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst) {

@@ -193,6 +193,42 @@ TEST(Plant, MissingSensorsGiveNoData) {
   EXPECT_EQ(f.beacons.size(), 2u);
 }
 
+TEST(Plant, EnvironmentTorquesEnterTheDynamicsOnlyWhenSwitchedOn) {
+  // A spherical body (I = 15 kg·m² · 1, so ω × Iω = 0) at rest, no wheels, no gravity gradient, a
+  // residual dipole m in a field B: the torque m × B, held by the plant over the step, gives
+  // Δω = I⁻¹ (m × B) Ts exactly (RK4 integrates a constant exactly); 1e-12 relative is round-off.
+  PlantParams p = params_with(6);
+  p.dynamics.inertia_kg_m2 = 15.0 * Mat3::Identity();
+  p.initial_state.w_body_rad_s = Vec3::Zero();
+  p.initial_state.q_body_eci = Quaternion::identity();
+  p.dynamics.wheel_axes_body = WheelAxes(3, 0);
+  p.dynamics.disturbances.gravity_gradient = false;
+  p.environment_torques.residual_dipole = true;
+  p.environment_torques.dipole_body_a_m2 = Vec3(0.1, 0.2, -0.3);
+  VehiclePlant plant(p);
+  PlantEnvironment env;
+  env.b_eci_t = Vec3(2e-5, -1e-5, 3e-5);
+  plant.sense(env);
+  const Vec3 tau = p.environment_torques.dipole_body_a_m2.cross(env.b_eci_t);
+  EXPECT_EQ(plant.environment_torques().dipole, tau);
+  EXPECT_EQ(plant.environment_torques().srp, Vec3::Zero());
+  plant.step(ActuatorCommand{});
+  const Vec3 dw = p.dynamics.inertia_kg_m2.inverse() * tau * p.dynamics.period_s;
+  EXPECT_LT((plant.truth().w_body_rad_s - dw).norm(), 1e-12 * dw.norm());
+  EXPECT_EQ(plant.last_applied().thruster_torque_body_nm, Vec3::Zero());  // telemetry: thrusters only
+  // The field is required with the dipole on.
+  EXPECT_THROW(plant.sense(PlantEnvironment{}), std::invalid_argument);
+  // Off (the default): the body stays at rest, bit for bit.
+  p.environment_torques = EnvironmentTorqueParams{};
+  VehiclePlant off(p);
+  off.sense(env);
+  off.step(ActuatorCommand{});
+  EXPECT_EQ(off.truth().w_body_rad_s, Vec3::Zero());
+  // SRP without panels is refused with the parameter named.
+  p.environment_torques.srp = true;
+  EXPECT_THROW(VehiclePlant{p}, std::invalid_argument);
+}
+
 TEST(Plant, RejectsBadCommandsAndParameters) {
   VehiclePlant plant(params_with(5));
   ActuatorCommand wrong_size;
