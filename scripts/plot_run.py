@@ -115,6 +115,22 @@ def main():
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-actuators.png"), dpi=110)
         plt.close(fig)
 
+    for vid, cols in data.items():  # opt-in [vehicle.disturbances]: |τ| of each environment torque
+        torques = [c for c in ("srp_torque_nm", "drag_torque_nm", "dipole_torque_nm") if c in cols]
+        if not torques:
+            continue
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for c in torques:  # zero (SRP in the umbra) drawn at the floor of the log axis
+            ax.plot(cols["t_s"], [max(v, 1e-12) for v in cols[c]], lw=0.8, label=c.replace("_torque_nm", ""))
+        ax.set_yscale("log")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("disturbance torque |τ| [N·m]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(plots, f"vehicle-{vid}-disturbances.png"), dpi=110)
+        plt.close(fig)
+
     formation = os.path.join(tel, "formation.csv")
     if os.path.exists(formation):
         _, cols = read(formation)
