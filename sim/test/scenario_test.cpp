@@ -102,6 +102,33 @@ TEST(Scenario, PaperQuaternionsWithFourDecimalsAreAccepted) {
   EXPECT_NEAR(s.vehicles[0].plant.initial_state.q_body_eci.norm(), 1.0, 1e-15);
 }
 
+TEST(Scenario, DisturbancesAreOffByDefaultAndReadWithTheirPanels) {
+  const Scenario off = parse_scenario("[[vehicle]]\nid = 1\n", "off.toml");
+  EXPECT_FALSE(off.vehicles[0].plant.environment_torques.any());
+  const Scenario s = parse_scenario(
+      "[[vehicle]]\nid = 1\n[vehicle.disturbances]\nsrp = true\nresidual_dipole = true\ndipole_body_a_m2 = [0.1, 0, 0]\n"
+      "[[vehicle.disturbances.panel]]\nnormal_body = [0, 0, 2]\narea_m2 = 0.5\ncentre_body_m = [0, 0.1, 0]\n"
+      "specular = 0.3\ndiffuse = 0.2\n",
+      "on.toml");
+  const vehicle::EnvironmentTorqueParams& e = s.vehicles[0].plant.environment_torques;
+  EXPECT_TRUE(e.srp && e.residual_dipole && !e.drag);
+  EXPECT_EQ(e.drag_coefficient, 2.2);
+  EXPECT_EQ(e.dipole_body_a_m2, vehicle::Vec3(0.1, 0, 0));
+  ASSERT_EQ(e.panels.size(), 1u);
+  EXPECT_EQ(e.panels[0].normal_body, vehicle::Vec3(0, 0, 2));
+  EXPECT_EQ(e.panels[0].area_m2, 0.5);
+  EXPECT_EQ(e.panels[0].centre_body_m, vehicle::Vec3(0, 0.1, 0));
+  EXPECT_EQ(e.panels[0].specular, 0.3);
+  EXPECT_EQ(e.panels[0].diffuse, 0.2);
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.disturbances]\ndrag = true\n"),
+            "s.toml:3: vehicle[0].disturbances.panel: srp and drag need at least one [[vehicle.disturbances.panel]]");
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.disturbances]\n[[vehicle.disturbances.panel]]\nspecular = 0.8\n"
+                     "diffuse = 0.5\n"),
+            "s.toml:6: vehicle[0].disturbances.panel[0].diffuse: specular + diffuse must be <= 1");
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.disturbances]\nsolar = true\n"),
+            "s.toml:4: vehicle[0].disturbances.solar: unknown key (check the spelling; see scenarios/README.md for the format)");
+}
+
 TEST(Scenario, UnknownKeyIsRejectedWithFileLineAndKey) {
   EXPECT_EQ(error_of("[[vehicle]]\nid = 1\ninertia = 3\n"),
             "s.toml:3: vehicle[0].inertia: unknown key (check the spelling; see scenarios/README.md for the format)");
