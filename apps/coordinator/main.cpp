@@ -805,11 +805,23 @@ int main(int argc, char** argv) {
       so.quiet = c.quiet;
       so.security = c.security_files;
       if (const std::optional<int> code = formsim::coordinator_process::stand_by(so, lock)) return *code;
+      // The journal's lock is free, but the process that held it may still be ending (a coordinator that
+      // completed the run releases the lock before its process exits): wait until it frees its outputs.
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(c.startup_timeout_s);
+      for (long holder; (holder = formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId))) != 0;) {
+        if (std::chrono::steady_clock::now() > give_up) {
+          std::cerr << program << ": cannot take over: process " << holder << " still owns the coordinator's outputs in "
+                    << c.out << " after " << c.startup_timeout_s << " s\n";
+          return kExitFailed;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
       resume = sim::read_journal(so.journal);  // read now: the active coordinator is gone
-      if (const long holder = formsim::cli::claim_output(c.out, std::string(m::kCoordinatorId)); holder != 0) {
-        std::cerr << program << ": cannot take over: process " << holder << " still owns the coordinator's outputs in "
-                  << c.out << "\n";
-        return kExitFailed;
+      // Tick -1 and every tick journalled: the run is complete (a kill between the last record and its
+      // publication would leave the vehicles waiting; they stop after their coordinator timeout).
+      if (resume->records.size() >= static_cast<std::size_t>(sc->ticks()) + 1) {
+        if (!c.quiet) std::cerr << program << ": the active coordinator completed the run; the standby stops\n";
+        return 0;
       }
     }
     CoordinatorProcess p(c, *sc, std::move(resume));
