@@ -1,10 +1,10 @@
 # DDS Security with real processes (docs/SECURITY.md). Driver: security/secure.sh, one case per test.
-# Domains 100-105 are these tests' own (formation tests own 60-99, the launcher 10-59).
+# Domains 100-106 are these tests' own (formation tests own 60-99, the launcher 10-59).
 if(NOT TARGET formsim-vehicle OR NOT TARGET formsim-coordinator OR NOT TARGET formsim-probe)
   return()
 endif()
 set(_sec_domain 100)
-foreach(case hashes watch attacks badfiles pairing)
+foreach(case hashes watch attacks badfiles pairing standby)
   add_test(NAME security_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/secure.sh --case ${case} --build ${PROJECT_BINARY_DIR}
                    --source ${PROJECT_SOURCE_DIR} --domain ${_sec_domain})

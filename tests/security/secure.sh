@@ -90,6 +90,15 @@ case "$case_name" in
       echo "secure $dds: telemetry_sha256 $got (in process $want), security $sec"
       [[ "$got" == "$want" && "$sec" == "True" ]] || fail "secure $dds"
     done ;;
+  standby)
+    # A standby coordinator under its own identity (coordinator-standby) takes over a secure mixed run.
+    want=$(inproc_hash)
+    secure_run standby mixed --standby-coordinator --restart-on-crash --kill coordinator@1000 ||
+      fail "secure run with a standby exited $?"
+    got=$(json "$work/standby/summary.json" "d['telemetry_sha256']")
+    faults=$(json "$work/standby/summary.json" "[(f['process'], f['tick'], f['recovered']) for f in d['distributed']['faults']]")
+    echo "secure mixed, coordinator killed at 1000: telemetry_sha256 $got (in process $want), faults $faults"
+    [[ "$got" == "$want" && "$faults" == "[('coordinator', 1000, True)]" ]] || fail "secure takeover" ;;
   watch)
     # Paced (40x real time, about 10 s) so that the watchers see the run.
     secure_run run mixed --realtime --speed 40 & run=$!
