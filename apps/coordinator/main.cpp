@@ -210,15 +210,7 @@ class CoordinatorProcess {
       wait_any(std::chrono::milliseconds(20));
     }
     // Admit the READY instance of every vehicle (a second process claiming an id is refused).
-    m::RunControl rc;
-    rc.header.source_id = m::Id(m::kCoordinatorId);
-    rc.header.instance_nonce = presence_.instance_nonce();
-    rc.run_id = run_id_;
-    rc.command = m::RunCommand::kStart;
-    rc.start_tick = 0;
-    rc.end_tick = sc_.ticks() - 1;
-    rc.tick_period_ns = std::llround(sc_.step_s * 1e9);
-    rc.scenario_digest = digest_;
+    m::RunControl rc = start_control();
     rc.roster.push_back(m::RosterEntry{m::Id(m::kCoordinatorId), presence_.instance_nonce(), static_cast<std::uint32_t>(::getpid()),
                                        m::VendorName(c_.dds)});
     m::ReaderFilter admitted = states_.filter();
@@ -276,15 +268,7 @@ class CoordinatorProcess {
     if (resume_->kind != sim::JournalKind::kCoordinator || who.scenario_digest != digest_)
       throw Failure{kExitBadInput, sim::coordinator_journal_path(c_.out) + " is not this scenario's coordinator journal"};
     sim::ByteReader r(who.extra);
-    m::RunControl rc;
-    rc.header.source_id = m::Id(m::kCoordinatorId);
-    rc.header.instance_nonce = presence_.instance_nonce();
-    rc.run_id = run_id_;
-    rc.command = m::RunCommand::kStart;
-    rc.start_tick = 0;
-    rc.end_tick = sc_.ticks() - 1;
-    rc.tick_period_ns = std::llround(sc_.step_s * 1e9);
-    rc.scenario_digest = digest_;
+    m::RunControl rc = start_control();
     const std::uint32_t n = r.count(64);
     m::ReaderFilter admitted = states_.filter();
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -395,6 +379,20 @@ class CoordinatorProcess {
     if (!missing.empty())
       msg += "; start them with formsim-vehicle --id N --scenario " + c_.scenario + " --domain " + std::to_string(c_.domain);
     return msg;
+  }
+
+  // The START of this run, roster still empty (the first start and a takeover's re-publication).
+  m::RunControl start_control() const {
+    m::RunControl rc;
+    rc.header.source_id = m::Id(m::kCoordinatorId);
+    rc.header.instance_nonce = presence_.instance_nonce();
+    rc.run_id = run_id_;
+    rc.command = m::RunCommand::kStart;
+    rc.start_tick = 0;
+    rc.end_tick = sc_.ticks() - 1;
+    rc.tick_period_ns = std::llround(sc_.step_s * 1e9);
+    rc.scenario_digest = digest_;
+    return rc;
   }
 
   // ---- the tick loop ----
