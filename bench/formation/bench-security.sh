@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 "$formsim" pki init "$work/pki" --scenario "$scen" > /dev/null
 rate() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['ticks_per_s'])" "$1/summary.json"; }
 printf "%-11s %10s %10s %7s   (median of %d runs, ticks/s)\n" vendors plain secure ratio "$repeat"
-for dds in fastdds cyclonedds mixed; do
+for dds in ${BENCH_VENDORS:-fastdds cyclonedds mixed}; do
   plain=() secure=()
   for ((i = 0; i < repeat; ++i)); do
     "$formsim" run "$scen" --dds "$dds" --out "$work/p" --no-plots -q > /dev/null
