@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
@@ -26,14 +28,25 @@ namespace {
 constexpr std::size_t kMaxConfigBytes = 1u << 20;
 constexpr int kMaxConfigKeyParts = 8;  // [env.igrf] lat: 3; the deepest subcommand is two levels down
 
+// The stream's first `limit` + 1 bytes at most, in chunks (a buffer of the limit's size would be
+// cleared for every file read: 1 MiB per --config, most of the fuzz target's time).
+std::string read_at_most(std::istream& input, std::size_t limit) {
+  std::string text;
+  std::array<char, 1 << 14> chunk{};
+  while (text.size() <= limit) {
+    input.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto n = static_cast<std::size_t>(input.gcount());
+    text.append(chunk.data(), std::min(n, limit + 1 - text.size()));
+    if (n < chunk.size()) break;
+  }
+  return text;
+}
+
 // CLI11's TOML reader behind the bounds of sim::toml_bounds_problem.
 class BoundedConfig : public CLI::ConfigTOML {
  public:
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
-    std::string text;
-    text.resize(kMaxConfigBytes + 1);
-    input.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(input.gcount()));
+    const std::string text = read_at_most(input, kMaxConfigBytes);
     if (text.size() > kMaxConfigBytes)
       throw CLI::ConfigError("the file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
     if (const auto p = sim::toml_bounds_problem(text, sim::TomlLimits{kMaxConfigBytes, kMaxConfigKeyParts}))
