@@ -190,6 +190,33 @@ def main():
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-disturbances.png"), dpi=110)
         plt.close(fig)
 
+    for vid, cols in data.items():  # opt-in [vehicle.magnetorquers]: body rate, dipole, field
+        if "dipole_x_a_m2" not in cols:
+            continue
+        fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+        t = cols["t_s"]
+        rate = np.degrees(np.sqrt(cols["w_true_x_rad_s"] ** 2 + cols["w_true_y_rad_s"] ** 2 + cols["w_true_z_rad_s"] ** 2))
+        axes[0].plot(t, positive(rate), lw=0.8, label="|ω| (truth)")
+        axes[0].axhline(0.1, color="k", ls="--", lw=0.6, label="0.1°/s (detumbled)")
+        below = np.nonzero(rate >= 0.1)[0]
+        if below.size and below[-1] + 1 < rate.size:  # the last time above the threshold
+            axes[0].axvline(t[below[-1] + 1], color="r", ls=":", lw=0.8, label="detumbled at %.0f s" % t[below[-1] + 1])
+        axes[0].set_yscale("log")
+        axes[0].set_ylabel("body rate [deg/s]")
+        axes[0].legend(fontsize=7)
+        plot_columns(axes[1], t, cols, ["dipole_%s_a_m2" % a for a in "xyz"], ["m " + a for a in "xyz"])
+        axes[1].set_ylabel("magnetorquer dipole [A·m²]")
+        field = [c for c in ("b_meas_x_nt", "b_meas_y_nt", "b_meas_z_nt") if c in cols]
+        if field:
+            plot_columns(axes[2], t, cols, field, ["B " + c[7] for c in field])
+            axes[2].set_ylabel("magnetometer [nT]")
+        axes[-1].set_xlabel("time [s]")
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(os.path.join(plots, f"vehicle-{vid}-magnetic.png"), dpi=110)
+        plt.close(fig)
+
     formation = os.path.join(tel, "formation.csv")
     marks = phase_changes(tel)
     if os.path.exists(formation):

@@ -159,6 +159,7 @@ struct VehicleNode::Impl {
   // IGRF-14 at the scenario epoch (the residual-dipole torque); the secular variation over a run
   // of hours is < 0.01 % of the field and is not followed.
   std::optional<environment::IgrfField> igrf;
+  Eigen::Matrix3d itrs_from_gcrs = Eigen::Matrix3d::Identity();  // of tick k (with igrf)
   vehicle::VehiclePlant plant;
   vehicle::SensorReadings readings;
   vehicle::PlantEnvironment env;
@@ -180,6 +181,11 @@ struct VehicleNode::Impl {
   Vec3 interval_gyro = Vec3::Zero();        // the gyro of tick k−1: the rate held over k−1 → k
   Vec3 last_h_body = Vec3::Zero();          // wheel momentum at the start of the last interval
   bool rate_diverged = false;
+  Vec3 field_ref = Vec3::Constant(kNaN);    // onboard model field (ECI, T) at the GPS position
+
+  // magnetorquers
+  bool has_previous_field = false;
+  Vec3 previous_field = Vec3::Zero();       // the last valid magnetometer reading (classic B-dot)
 
   // control
   std::optional<vehicle::Mlqr> mlqr;
@@ -209,6 +215,8 @@ struct VehicleNode::Impl {
     mekf.emplace(spec.estimator.mekf, q0, -gyro_drift0);
   }
   void estimate(std::int64_t k, const VehicleTickInput& in, const Vec3& r_sun);
+  bool determine(const Vec3& sun_ref, const Vec3& nadir_ref);
+  Vec3 magnetic_dipole(const vehicle::MagnetometerReading& mag, const WheelVector& wheel_speeds);
   void switch_estimator(coordinator::EstimatorKind want);
 };
 
@@ -223,7 +231,8 @@ VehicleNode::Impl::Impl(const Scenario& sc, const VehicleSpec& v)
       wheels(plant.wheel_count()),
       active(v.estimator.attitude),
       qobs(v.estimator.qmethod) {
-  if (spec.plant.environment_torques.residual_dipole) igrf.emplace(environment::IgrfModel::igrf14().at(sc.epoch_utc));
+  if (spec.plant.environment_torques.residual_dipole || spec.plant.sensors.magnetometer || spec.plant.magnetorquers)
+    igrf.emplace(environment::IgrfModel::igrf14().at(sc.epoch_utc));
   const EstimatorSpec& e = spec.estimator;
   if (e.attitude == AttitudeEstimator::kMekf) {
     Quaternion q0;
@@ -298,6 +307,73 @@ void VehicleNode::Impl::switch_estimator(coordinator::EstimatorKind want) {
   }
 }
 
+// One q-method or TRIAD determination from this tick's vectors; false when there is none.
+bool VehicleNode::Impl::determine(const Vec3& sun_ref, const Vec3& nadir_ref) {
+  if (!has_position) return false;
+  const vehicle::MagnetometerReading& mag = readings.magnetometer;
+  if (spec.plant.sensors.magnetometer) {  // opt-in: any two of Sun, Earth and the field
+    if (active == AttitudeEstimator::kQMethod) {
+      if (!qobs.update(readings.sun, sun_ref, readings.earth, nadir_ref, mag, field_ref).valid) return false;
+      q_est = qobs.estimate();
+      return true;
+    }
+    // TRIAD: the two most accurate valid vectors, Sun first, then Earth, then the field.
+    Vec3 c[3], d[3];
+    int n = 0;
+    const auto add = [&](const Vec3& body, const Vec3& ref) {
+      c[n] = body;
+      d[n] = ref;
+      ++n;
+    };
+    if (readings.sun.valid) add(vehicle::body_direction(readings.sun), sun_ref);
+    if (readings.earth.valid) add(vehicle::body_direction(readings.earth), nadir_ref);
+    if (mag.valid && field_ref.allFinite()) add(mag.b_body_t, field_ref);
+    if (n < 2) return false;
+    const vehicle::TriadResult r = vehicle::triad(c[0], c[1], d[0], d[1]);
+    if (!r.valid) return false;
+    q_est = has_estimate ? vehicle::sign_aligned(r.q, q_est) : r.q;
+    return true;
+  }
+  if (!(readings.sun.valid && readings.earth.valid)) return false;
+  if (active == AttitudeEstimator::kQMethod) {
+    const vehicle::QMethodResult r = qobs.update(readings.sun, sun_ref, readings.earth, nadir_ref);
+    if (!r.valid) return false;
+    q_est = qobs.estimate();
+    return true;
+  }
+  const vehicle::TriadResult r =
+      vehicle::triad(vehicle::body_direction(readings.sun), vehicle::body_direction(readings.earth), sun_ref, nadir_ref);
+  if (!r.valid) return false;
+  q_est = has_estimate ? vehicle::sign_aligned(r.q, q_est) : r.q;
+  return true;
+}
+
+// The magnetorquers' command of tick k (saturated per axis); zero without data.
+Vec3 VehicleNode::Impl::magnetic_dipole(const vehicle::MagnetometerReading& mag, const WheelVector& wheel_speeds) {
+  const ControllerSpec& c = spec.controller;
+  const vehicle::MagnetorquerParams& limits = spec.plant.magnetorquer;
+  Vec3 m = Vec3::Zero();
+  if (!mag.valid) return m;
+  switch (c.magnetic_law) {
+    case MagneticLaw::kNone: break;
+    case MagneticLaw::kCrossProduct:
+      if (readings.wheels.valid) {
+        const Vec3 h = spec.plant.dynamics.wheel.inertia_kg_m2 * (spec.plant.dynamics.wheel_axes_body * wheel_speeds);
+        m = vehicle::cross_product_dipole(mag.b_body_t, h, Vec3::Zero(), c.magnetic_gain);
+      }
+      break;
+    case MagneticLaw::kBdot:
+      if (has_previous_field) m = vehicle::bdot_dipole(mag.b_body_t, previous_field, ts, c.magnetic_gain);
+      previous_field = mag.b_body_t;
+      has_previous_field = true;
+      break;
+    case MagneticLaw::kBdotGyro:
+      if (readings.gyro.valid) m = vehicle::bdot_dipole_from_rate(mag.b_body_t, readings.gyro.w_body_rad_s, c.magnetic_gain);
+      break;
+  }
+  return vehicle::saturate_dipole(m, limits);
+}
+
 void VehicleNode::Impl::estimate(std::int64_t k, const VehicleTickInput& in, const Vec3& r_sun) {
   const EstimatorSpec& e = spec.estimator;
   if (readings.gps.valid) {
@@ -306,6 +382,8 @@ void VehicleNode::Impl::estimate(std::int64_t k, const VehicleTickInput& in, con
   }
   const Vec3 sun_ref = r_sun - r_known;
   const Vec3 nadir_ref = -r_known;
+  // The magnetometer's reference: the same IGRF-14 on board, at the GPS position.
+  if (spec.plant.sensors.magnetometer && has_position) field_ref = igrf->field_eci_nT(r_known, itrs_from_gcrs) * 1e-9;
   const vehicle::GyroReading& gyro = readings.gyro;
   has_interval_gyro = has_last_gyro;
   interval_gyro = last_gyro;
@@ -315,31 +393,16 @@ void VehicleNode::Impl::estimate(std::int64_t k, const VehicleTickInput& in, con
       if (!e.use_sun) readings.sun.valid = false;
       if (!e.use_earth) readings.earth.valid = false;
       if (!e.use_star_tracker) readings.star_tracker.valid = false;
+      if (!e.use_magnetometer || !has_position) readings.magnetometer.valid = false;
       if (!has_position) readings.sun.valid = readings.earth.valid = false;
-      mekf->step(readings, sun_ref, nadir_ref);
+      mekf->step(readings, sun_ref, nadir_ref, field_ref);
       q_est = mekf->attitude();
       has_estimate = true;
       break;
     }
     case AttitudeEstimator::kQMethod:
     case AttitudeEstimator::kTriad: {
-      bool fresh = false;
-      if (readings.sun.valid && readings.earth.valid && has_position) {
-        if (active == AttitudeEstimator::kQMethod) {
-          const vehicle::QMethodResult r = qobs.update(readings.sun, sun_ref, readings.earth, nadir_ref);
-          if (r.valid) {
-            q_est = qobs.estimate();
-            fresh = true;
-          }
-        } else {
-          const vehicle::TriadResult r = vehicle::triad(vehicle::body_direction(readings.sun),
-                                                        vehicle::body_direction(readings.earth), sun_ref, nadir_ref);
-          if (r.valid) {
-            q_est = has_estimate ? vehicle::sign_aligned(r.q, q_est) : r.q;
-            fresh = true;
-          }
-        }
-      }
+      const bool fresh = determine(sun_ref, nadir_ref);
       if (fresh) {
         has_estimate = true;
       } else if (has_estimate && has_interval_gyro) {
@@ -423,6 +486,14 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
   if (et.srp) c.emplace_back("srp_torque_nm");
   if (et.drag) c.emplace_back("drag_torque_nm");
   if (et.residual_dipole) c.emplace_back("dipole_torque_nm");
+  if (spec.plant.sensors.magnetometer) {  // opt-in: the reading (T shown in nT)
+    c.emplace_back("magnetometer_valid");
+    for (const char* a : {"x", "y", "z"}) c.push_back(std::string("b_meas_") + a + "_nt");
+  }
+  if (spec.plant.magnetorquers) {
+    for (const char* a : {"x", "y", "z"}) c.push_back(std::string("dipole_") + a + "_a_m2");
+    c.emplace_back("magnetorquer_torque_nm");
+  }
   if (spec.orbit_telemetry) {
     for (const char* a : {"x", "y", "z"}) c.push_back(std::string("r_eci_") + a + "_m");
     for (VehicleId o : spec.separation_to) c.push_back("separation_" + std::to_string(o) + "_m");
@@ -490,9 +561,9 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   m.env.r_sun_eci_m = r_sun;
   if (m.spec.plant.star_tracker.moon_exclusion_rad > 0.0) m.env.r_moon_eci_m = moon_position_eci_m(m.epoch, t);
   if (m.igrf) {  // ECI taken as the GCRS (as for the Moon); the field in the ITRS at t
-    const Eigen::Matrix3d itrs_from_gcrs = environment::itrs_from_gcrs(environment::add_seconds(m.epoch.jd_tt, t),
-                                                                        environment::add_seconds(m.epoch.jd_ut1, t));
-    m.env.b_eci_t = m.igrf->field_eci_nT(x.r_eci_m, itrs_from_gcrs) * 1e-9;
+    m.itrs_from_gcrs = environment::itrs_from_gcrs(environment::add_seconds(m.epoch.jd_tt, t),
+                                                   environment::add_seconds(m.epoch.jd_ut1, t));
+    m.env.b_eci_t = m.igrf->field_eci_nT(x.r_eci_m, m.itrs_from_gcrs) * 1e-9;
   }
   m.env.beacons.resize(in.beacons.size());
   for (std::size_t i = 0; i < in.beacons.size(); ++i)
@@ -501,6 +572,7 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   const bool sun_valid = m.readings.sun.valid;
   const bool earth_valid = m.readings.earth.valid;
   const bool st_valid = m.readings.star_tracker.valid;
+  const vehicle::MagnetometerReading mag = m.readings.magnetometer;  // before an estimator drops it
 
   if (in.has_command && in.command.estimator_change) m.switch_estimator(estimator_kind(in.command.estimator));
   m.estimate(k, in, r_sun);
@@ -568,6 +640,8 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
       }
     }
   }
+
+  if (cs.magnetic_law != MagneticLaw::kNone) act.dipole_body_a_m2 = m.magnetic_dipole(mag, wheel_speeds);
 
   // ---- report for the coordinator (tick k) ----
   VehicleTickOutput out;
@@ -657,6 +731,14 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   if (et.srp) row.push_back(m.plant.environment_torques().srp.norm());
   if (et.drag) row.push_back(m.plant.environment_torques().drag.norm());
   if (et.residual_dipole) row.push_back(m.plant.environment_torques().dipole.norm());
+  if (m.spec.plant.sensors.magnetometer) {
+    row.push_back(mag.valid ? 1.0 : 0.0);
+    for (int i = 0; i < 3; ++i) row.push_back(mag.valid ? mag.b_body_t[i] * 1e9 : kNaN);
+  }
+  if (m.spec.plant.magnetorquers) {
+    for (int i = 0; i < 3; ++i) row.push_back(applied.dipole_body_a_m2[i]);
+    row.push_back(applied.magnetorquer_torque_body_nm.norm());
+  }
   if (m.spec.orbit_telemetry) append_orbit_telemetry(row, m.spec, x.r_eci_m, in.beacons);
   if (m.csv) m.csv->row(row);
 

@@ -232,6 +232,13 @@ void read_sensors(const TableReader& v, vehicle::PlantParams& p) {
     }
     t->reject_unknown_keys();
   }
+  if (auto t = s->table("magnetometer")) {  // opt-in: the table switches it on
+    suite.magnetometer = t->boolean("enabled", true);
+    p.magnetometer.sigma_t = non_negative(*t, "sigma_nt", 0.0) * 1e-9;
+    p.magnetometer.bias_t = read_vec3(*t, "bias_nt", Vec3::Zero()) * 1e-9;
+    p.magnetometer.q_misalignment = read_quaternion(*t, "q_sensor_body", Quaternion::identity());
+    t->reject_unknown_keys();
+  }
   if (auto t = s->table("wheel_tachometer")) {
     suite.wheel_tachometer = t->boolean("enabled", true);
     t->reject_unknown_keys();
@@ -255,8 +262,9 @@ void read_estimator(const TableReader& v, const VehicleSpec& spec, EstimatorSpec
   if (s.sun_sensor) obs_default.push_back("sun");
   if (s.horizon_sensor) obs_default.push_back("earth");
   if (s.star_tracker) obs_default.push_back("star_tracker");
+  if (s.magnetometer) obs_default.push_back("magnetometer");
   const std::vector<std::string> obs = t ? t->strings("observations", obs_default) : obs_default;
-  e.use_sun = e.use_earth = e.use_star_tracker = false;
+  e.use_sun = e.use_earth = e.use_star_tracker = e.use_magnetometer = false;
   for (const auto& o : obs) {
     if (o == "sun") {
       e.use_sun = true;
@@ -264,8 +272,10 @@ void read_estimator(const TableReader& v, const VehicleSpec& spec, EstimatorSpec
       e.use_earth = true;
     } else if (o == "star_tracker") {
       e.use_star_tracker = true;
+    } else if (o == "magnetometer") {
+      e.use_magnetometer = true;
     } else {
-      t->fail("observations", "\"" + o + "\" is not one of \"sun\", \"earth\", \"star_tracker\"");
+      t->fail("observations", "\"" + o + "\" is not one of \"sun\", \"earth\", \"star_tracker\", \"magnetometer\"");
     }
   }
   const auto need = [&](bool ok, const std::string& key, const std::string& problem) {
@@ -333,14 +343,22 @@ void read_estimator(const TableReader& v, const VehicleSpec& spec, EstimatorSpec
   switch (e.attitude) {
     case AttitudeEstimator::kQMethod:
     case AttitudeEstimator::kTriad:
-      need(s.sun_sensor && s.horizon_sensor, "attitude",
+      need((s.sun_sensor ? 1 : 0) + (s.horizon_sensor ? 1 : 0) + (s.magnetometer ? 1 : 0) >= 2, "attitude",
            std::string(e.attitude == AttitudeEstimator::kQMethod ? "qmethod" : "triad") +
-               " needs the Sun sensor and the horizon sensor (vehicle.sensors.sun / .horizon enabled)");
+               " needs two of the Sun sensor, the horizon sensor and a magnetometer (vehicle.sensors.sun / .horizon / .magnetometer)");
+      need(!s.magnetometer || spec.plant.magnetometer.sigma_t > 0.0, "attitude",
+           "the magnetometer's weight needs its noise: vehicle.sensors.magnetometer.sigma_nt must be > 0");
       need(s.gps, "attitude", "vector observations need the GPS position for their reference directions");
       break;
     case AttitudeEstimator::kMekf:
-      need(e.use_sun || e.use_earth || e.use_star_tracker, obs_key,
-           "the MEKF has no observation: enable a Sun sensor, horizon sensor or star tracker and list it");
+      need(e.use_sun || e.use_earth || e.use_star_tracker || e.use_magnetometer, obs_key,
+           "the MEKF has no observation: enable a Sun sensor, horizon sensor, star tracker or magnetometer and list it");
+      need(!e.use_magnetometer || s.magnetometer, obs_key,
+           "lists \"magnetometer\" but the vehicle has no [vehicle.sensors.magnetometer]");
+      need(!e.use_magnetometer || s.gps, obs_key,
+           "the magnetometer's reference field needs the GPS position (vehicle.sensors.gps)");
+      need(!e.use_magnetometer || spec.plant.magnetometer.sigma_t > 0.0, obs_key,
+           "the MEKF weighs the magnetometer by its noise: vehicle.sensors.magnetometer.sigma_nt must be > 0");
       need(!e.use_sun || s.sun_sensor, obs_key, "lists \"sun\" but vehicle.sensors.sun is disabled");
       need(!e.use_earth || s.horizon_sensor, obs_key, "lists \"earth\" but vehicle.sensors.horizon is disabled");
       need(!e.use_star_tracker || s.star_tracker, obs_key,
@@ -393,6 +411,36 @@ void read_controller(const TableReader& v, const VehicleSpec& spec, ControllerSp
   }
   if (c.kind != ControllerKind::kNone && wheels > 0 && !spec.plant.sensors.wheel_tachometer)
     t->fail("kind", "the controller needs the wheel speeds (vehicle.sensors.wheel_tachometer)");
+}
+
+// [vehicle.magnetorquers]: three rods along the body axes and the law that drives them (opt-in).
+void read_magnetorquers(const TableReader& v, VehicleSpec& spec) {
+  const auto t = v.table("magnetorquers");
+  if (!t) return;
+  vehicle::PlantParams& p = spec.plant;
+  ControllerSpec& c = spec.controller;
+  p.magnetorquers = t->boolean("enabled", true);
+  p.magnetorquer.max_dipole_a_m2 = read_vec3(*t, "max_dipole_a_m2", p.magnetorquer.max_dipole_a_m2);
+  for (int i = 0; i < 3; ++i)
+    if (!(p.magnetorquer.max_dipole_a_m2[i] > 0.0)) t->fail("max_dipole_a_m2", "every axis must be > 0 (A·m²)");
+  const std::string law = t->choice("law", {"cross-product", "bdot", "bdot-gyro"}, "cross-product");
+  c.magnetic_law = law == "bdot" ? MagneticLaw::kBdot : law == "bdot-gyro" ? MagneticLaw::kBdotGyro : MagneticLaw::kCrossProduct;
+  c.magnetic_gain = positive(*t, "gain", c.magnetic_law == MagneticLaw::kCrossProduct ? 2e-3 : 3e7);
+  t->reject_unknown_keys();
+  if (!p.magnetorquers) {
+    c.magnetic_law = MagneticLaw::kNone;
+    return;
+  }
+  const vehicle::SensorSuite& s = p.sensors;
+  if (!s.magnetometer) t->fail("law", "the magnetorquers' law needs the magnetometer ([vehicle.sensors.magnetometer])");
+  if (c.magnetic_law == MagneticLaw::kCrossProduct) {
+    if (p.dynamics.wheel_axes_body.cols() == 0 || !s.wheel_tachometer)
+      t->fail("law", "cross-product momentum management needs wheels and their tachometer");
+    if (c.kind == ControllerKind::kNone) t->fail("law", "cross-product momentum management needs a controller holding the attitude");
+  } else {
+    if (c.kind != ControllerKind::kNone) t->fail("law", "B-dot detumbling is the vehicle's only control: vehicle.controller.kind must be \"none\"");
+    if (c.magnetic_law == MagneticLaw::kBdotGyro && !s.gyro) t->fail("law", "bdot-gyro needs the gyro (vehicle.sensors.gyro)");
+  }
 }
 
 void read_targets(const TableReader& v, const Scenario& sc, VehicleSpec& spec) {
@@ -522,6 +570,7 @@ VehicleSpec read_vehicle(const TableReader& v, const Scenario& sc) {
   spec.estimator.rate_ekf.inertia_kg_m2 = d.inertia_kg_m2;
   spec.estimator.rate_ekf.gyro_noise_sigma_rad_s = p.gyro.sigma_v_rad_s > 0.0 ? p.gyro.sigma_v_rad_s : 1e-9;
   read_controller(v, spec, spec.controller);
+  read_magnetorquers(v, spec);
   read_targets(v, sc, spec);
   v.reject_unknown_keys();
 
@@ -770,6 +819,16 @@ const char* to_string(AttitudeEstimator e) {
     case AttitudeEstimator::kTriad: return "triad";
     case AttitudeEstimator::kMekf: return "mekf";
     case AttitudeEstimator::kRelative: return "relative";
+  }
+  return "?";
+}
+
+const char* to_string(MagneticLaw m) {
+  switch (m) {
+    case MagneticLaw::kNone: return "none";
+    case MagneticLaw::kCrossProduct: return "cross-product";
+    case MagneticLaw::kBdot: return "bdot";
+    case MagneticLaw::kBdotGyro: return "bdot-gyro";
   }
   return "?";
 }

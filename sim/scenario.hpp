@@ -57,6 +57,7 @@ struct EstimatorSpec {
   bool use_sun = true;
   bool use_earth = true;
   bool use_star_tracker = false;
+  bool use_magnetometer = false;  // model field (IGRF-14 at the GPS position) as the reference
   vehicle::MekfParameters mekf;          // dt_s set from the scenario step
   vehicle::QMethodObserverParameters qmethod;
   vehicle::RateEkfParameters rate_ekf;   // dt_s and inertia set from the scenario
@@ -75,6 +76,14 @@ enum class ControllerKind {
   kWheelReset,  // wheels to rest with K_w = I^w/τ, thrusters hold the attitude (§V)
 };
 
+// The magnetorquers' law (vehicle/magnetic_control.hpp), run by the vehicle beside its controller.
+enum class MagneticLaw {
+  kNone,          // no magnetorquers, or their law switched off
+  kCrossProduct,  // momentum management: m = B × (−k h_w) / ‖B‖² (wheels, tachometer, magnetometer)
+  kBdot,          // detumble: m = −k Ḃ from successive magnetometer readings (controller kind "none")
+  kBdotGyro,      // detumble: m = k ω × B, ω the gyro reading (controller kind "none")
+};
+
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kNone;
   vehicle::ActuatorMode actuator = vehicle::ActuatorMode::kWheels;
@@ -83,6 +92,8 @@ struct ControllerSpec {
   vehicle::SupervisorParameters supervisor;
   double wheel_reset_time_constant_s = 40.0;  // τ (§V: pole at −1/40 s⁻¹)
   bool wheel_reset_compensate = true;
+  MagneticLaw magnetic_law = MagneticLaw::kNone;  // [vehicle.magnetorquers] law
+  double magnetic_gain = 0.0;  // k: s⁻¹ (cross-product), A·m²·s/T (B-dot forms)
 };
 
 // An absolute attitude target, active from start_s until the next one.
@@ -186,5 +197,6 @@ const char* to_string(SunModel m);
 const char* to_string(EclipseModel m);
 const char* to_string(AttitudeEstimator e);
 const char* to_string(ControllerKind c);
+const char* to_string(MagneticLaw m);
 
 }  // namespace formsim::sim

@@ -87,6 +87,33 @@ nlohmann::json separation_summary(const CsvTable& t, const VehicleSpec& spec) {
   return out;
 }
 
+// A vehicle with magnetorquers (opt-in): the largest wheel speed over the whole run, and for a
+// B-dot law the detumble time, the first time from which the true rate stays below 0.1°/s to the
+// end of the run (null if it never does), and the final rate.
+constexpr double kDetumbledRateDegS = 0.1;
+void magnetic_summary(const CsvTable& t, const VehicleSpec& spec, nlohmann::json& j) {
+  const int n = static_cast<int>(spec.plant.dynamics.wheel_axes_body.cols());
+  if (n > 0) {
+    double max_rpm = 0.0;
+    for (int i = 1; i <= n; ++i)
+      for (double v : t.column("wheel_speed_rpm_" + std::to_string(i))) max_rpm = std::max(max_rpm, std::abs(v));
+    j["wheel_speed_max_rpm"] = max_rpm;
+  }
+  if (spec.controller.magnetic_law != MagneticLaw::kBdot && spec.controller.magnetic_law != MagneticLaw::kBdotGyro) return;
+  const std::vector<double> time = t.column("t_s");
+  const std::vector<double> wx = t.column("w_true_x_rad_s"), wy = t.column("w_true_y_rad_s"), wz = t.column("w_true_z_rad_s");
+  double detumbled = kNaN;
+  double rate = kNaN;
+  for (std::size_t i = time.size(); i-- > 0;) {
+    rate = std::sqrt(wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]) * kRadToDeg;
+    if (!(rate < kDetumbledRateDegS)) break;
+    detumbled = time[i];
+  }
+  j["detumble_threshold_deg_s"] = kDetumbledRateDegS;
+  j["detumble_time_s"] = number_or_null(detumbled);
+  j["rate_final_deg_s"] = number_or_null(time.empty() ? kNaN : std::sqrt(wx.back() * wx.back() + wy.back() * wy.back() + wz.back() * wz.back()) * kRadToDeg);
+}
+
 nlohmann::json vehicle_summary(const CsvTable& t, const Scenario& sc, const VehicleSpec& spec) {
   const std::vector<double> time = t.column("t_s");
   const std::size_t w = window_begin(time, sc.steady_state_start_s);
@@ -129,6 +156,7 @@ nlohmann::json vehicle_summary(const CsvTable& t, const Scenario& sc, const Vehi
     j["wheel_speed_max_final_rpm"] = final_max;
   }
   if (spec.orbit_telemetry) j["separations"] = separation_summary(t, spec);
+  if (spec.plant.magnetorquers) magnetic_summary(t, spec, j);
   return j;
 }
 

@@ -15,6 +15,7 @@ Magnetometer::Magnetometer(const MagnetometerParams& params, Rng rng) : p_(param
 
 MagnetometerReading Magnetometer::read(const Quaternion& q_body_eci, const Vec3& b_eci_t) {
   MagnetometerReading r;
+  r.sigma_t = p_.sigma_t;
   // Draw the three numbers every call, valid or not, so the stream does not depend on the data.
   const Vec3 noise(rng_.gaussian(p_.sigma_t), rng_.gaussian(p_.sigma_t), rng_.gaussian(p_.sigma_t));
   if (!b_eci_t.allFinite()) return r;

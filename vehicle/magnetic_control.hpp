@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "vehicle/attitude.hpp"
+#include "vehicle/measurements.hpp"
 #include "vehicle/random.hpp"
 
 namespace formsim::vehicle {
@@ -22,11 +23,6 @@ struct MagnetometerParams {
   double sigma_t = 0.0;                  // noise per axis, T
   Vec3 bias_t = Vec3::Zero();            // constant bias, T
   Quaternion q_misalignment;             // sensor axes relative to body (identity: aligned)
-};
-
-struct MagnetometerReading {
-  bool valid = false;
-  Vec3 b_body_t = Vec3::Zero();
 };
 
 class Magnetometer {

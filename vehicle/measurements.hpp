@@ -74,6 +74,14 @@ struct BeaconReading {
   Mounting mounting;
 };
 
+// Three-axis magnetometer (vehicle/magnetic_control.hpp): the field in body axes, T, with the noise
+// level the model applied (for the estimators' R; the bias and misalignment are not known on board).
+struct MagnetometerReading {
+  bool valid = false;
+  Vec3 b_body_t = Vec3::Zero();
+  double sigma_t = 0.0;  // 1σ white noise per axis, T
+};
+
 // Error-free wheel tachometers (§VIII: the wheel speeds and accelerations are "read from free-error
 // sensors"): speeds relative to the body and the mean net torque on each wheel over the last period
 // (I^w times its mean inertial angular acceleration; the M^w of eq. 18). Zero torque before any step.
@@ -92,6 +100,7 @@ struct SensorReadings {
   GpsReading gps;
   std::vector<BeaconReading> beacons;
   WheelReading wheels;
+  MagnetometerReading magnetometer;  // invalid unless the vehicle carries one (opt-in)
 };
 
 }  // namespace formsim::vehicle

@@ -1,6 +1,7 @@
 #include "vehicle/mekf.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -260,12 +261,30 @@ StepResult Mekf::update_star_tracker(const StarTrackerReading& reading) {
   return update_star_tracker(reading.q_body_eci, (0.25 * sigma * sigma) * Mat4::Identity());
 }
 
+StepResult Mekf::update_magnetometer(const MagnetometerReading& reading, const Vec3& b_eci_model) {
+  if (health_ == FilterHealth::kDiverged) return StepResult::kFilterDiverged;
+  if (!reading.valid) return StepResult::kNoData;
+  const double bn = reading.b_body_t.norm();
+  if (!(reading.sigma_t > 0.0) || !(bn > 0.0)) {
+    ++rejected_;
+    return StepResult::kRejectedSingular;
+  }
+  const double unit_sigma = reading.sigma_t / bn;  // σ of each unit-vector component
+  return update_vector(reading.b_body_t, b_eci_model, unit_sigma * unit_sigma * Mat3::Identity());
+}
+
 MekfStepReport Mekf::step(const SensorReadings& readings, const Vec3& sun_eci, const Vec3& nadir_eci) {
+  return step(readings, sun_eci, nadir_eci, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+}
+
+MekfStepReport Mekf::step(const SensorReadings& readings, const Vec3& sun_eci, const Vec3& nadir_eci,
+                          const Vec3& b_eci_model) {
   MekfStepReport report;
   if (has_gyro_) report.propagation = propagate(last_gyro_);
   report.sun = update_sun(readings.sun, sun_eci);
   report.earth = update_earth(readings.earth, nadir_eci);
   report.star_tracker = update_star_tracker(readings.star_tracker);
+  report.magnetometer = update_magnetometer(readings.magnetometer, b_eci_model);
   if (readings.gyro.valid) {
     last_gyro_ = readings.gyro.w_body_rad_s;
     has_gyro_ = true;

@@ -97,6 +97,7 @@ struct MekfStepReport {
   StepResult sun = StepResult::kNoData;
   StepResult earth = StepResult::kNoData;
   StepResult star_tracker = StepResult::kNoData;
+  StepResult magnetometer = StepResult::kNoData;
 };
 
 class Mekf {
@@ -117,11 +118,18 @@ class Mekf {
   // Star-tracker update with an explicit 4×4 covariance.
   StepResult update_star_tracker(const Quaternion& q_measured_body_eci, const Mat4& r);
   StepResult update_star_tracker(const StarTrackerReading& reading);
+  // Magnetometer as a vector observation: z = b/‖b‖ against the model field's direction
+  // b_eci/‖b_eci‖, R = (σ_B/‖b‖)² I₃ (white noise σ_B per axis, T, projected on the unit sphere; the
+  // radial fill as for the Sun, see above). σ_B = 0 is refused (S would be singular): kRejectedSingular.
+  StepResult update_magnetometer(const MagnetometerReading& reading, const Vec3& b_eci_model);
 
   // One tick k: propagate from k−1 to k with the previous tick's gyro (if any; the last valid one
   // when a tick had none), then update with this tick's Sun, Earth and star-tracker readings,
   // then remember this tick's gyro. The estimate afterwards is the posterior at tick k.
   MekfStepReport step(const SensorReadings& readings, const Vec3& sun_eci, const Vec3& nadir_eci);
+  // The same, then the magnetometer reading (when valid) against the model field b_eci_model.
+  MekfStepReport step(const SensorReadings& readings, const Vec3& sun_eci, const Vec3& nadir_eci,
+                      const Vec3& b_eci_model);
 
   // Restart (covariance symmetric positive definite on the active block, else std::invalid_argument).
   void reset(const Quaternion& q_body_eci, const Vec3& mu_rad_s, const Mat6& covariance);

@@ -29,6 +29,9 @@ const PlantParams& checked(const PlantParams& p) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("PlantParams.environment_torques: ") + e.what());
   }
+  for (int i = 0; i < 3; ++i)
+    if (!(p.magnetorquer.max_dipole_a_m2[i] > 0.0 && std::isfinite(p.magnetorquer.max_dipole_a_m2[i])))
+      throw std::invalid_argument("PlantParams.magnetorquer.max_dipole_a_m2 must be finite and > 0 on every axis");
   return p;
 }
 
@@ -48,6 +51,7 @@ VehiclePlant::VehiclePlant(const PlantParams& params)
       gyro_(p_.gyro, stream(p_, NoiseStream::kGyro)),
       gps_(p_.gps, stream(p_, NoiseStream::kGps)),
       beacon_(p_.beacon_sensor, stream(p_, NoiseStream::kBeaconSensor)),
+      magnetometer_(p_.magnetometer, stream(p_, NoiseStream::kMagnetometer)),
       x_(p_.initial_state) {
   x_.q_body_eci = x_.q_body_eci.normalized();
   const int n = dynamics_.wheel_count();
@@ -70,6 +74,13 @@ void VehiclePlant::sense(const PlantEnvironment& env, SensorReadings& out) {
       throw std::invalid_argument("PlantEnvironment.b_eci_t must be finite with the residual dipole on");
     env_torques_ = vehicle::environment_torques(et, q, x_.r_eci_m, x_.v_eci_m_s, env.r_sun_eci_m, env.b_eci_t);
   }
+  if (p_.sensors.magnetometer || p_.magnetorquers) {
+    if (!env.b_eci_t.allFinite())
+      throw std::invalid_argument("PlantEnvironment.b_eci_t must be finite with the magnetometer or magnetorquers on");
+    b_body_true_t_ = attitude_matrix(q) * env.b_eci_t;
+  }
+  out.magnetometer = MagnetometerReading{};
+  if (p_.sensors.magnetometer) out.magnetometer = magnetometer_.read(q, env.b_eci_t);
   out.sun = VectorReading{};
   out.earth = VectorReading{};
   out.star_tracker = StarTrackerReading{};
@@ -129,10 +140,19 @@ const DynamicsState& VehiclePlant::step(const ActuatorCommand& command) {
     applied_.wheel_duty_cycle.resize(n);
     for (int k = 0; k < n; ++k) applied_.wheel_duty_cycle[k] = wheel_model_.effective_duty(wheel_input[k]);
   }
+  if (!command.dipole_body_a_m2.allFinite()) throw std::invalid_argument("ActuatorCommand.dipole_body_a_m2 must be finite");
+  if (!p_.magnetorquers && !command.dipole_body_a_m2.isZero(0.0))
+    throw std::invalid_argument("ActuatorCommand.dipole_body_a_m2: the vehicle has no magnetorquers");
   const Vec3 thruster_torque = thrusters_.update(command.thruster_torque_body_nm);
-  // Off: the thruster torque alone, so that the bits are those without the model.
-  const DynamicsStepReport report = dynamics_.step(
-      x_, wheel_input, p_.environment_torques.any() ? Vec3(thruster_torque + env_torques_.total()) : thruster_torque);
+  Vec3 external = thruster_torque;
+  // Each model off adds nothing, so that the bits are those without it.
+  if (p_.environment_torques.any()) external = thruster_torque + env_torques_.total();
+  if (p_.magnetorquers) {
+    applied_.dipole_body_a_m2 = saturate_dipole(command.dipole_body_a_m2, p_.magnetorquer);
+    applied_.magnetorquer_torque_body_nm = applied_.dipole_body_a_m2.cross(b_body_true_t_);  // τ = m × B
+    external += applied_.magnetorquer_torque_body_nm;
+  }
+  const DynamicsStepReport report = dynamics_.step(x_, wheel_input, external);
 
   applied_.thruster_torque_body_nm = thruster_torque;
   applied_.wheel_torque_mean_nm = report.wheel_torque_mean_nm;

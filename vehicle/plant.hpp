@@ -18,6 +18,9 @@
 // environment torques (SRP, drag, residual dipole: environment_torques.hpp, each opt-in) need the
 // Sun and the field: sense(env) evaluates them at tick k's truth and step() holds them over Ts, like
 // the thruster torque (they change on the orbit's time scale, the attitude by < 0.01 rad per Ts).
+// Magnetometer and magnetorquers (magnetic_control.hpp, both opt-in): the magnetometer reads
+// env.b_eci_t at tick k's attitude (stream kMagnetometer, three draws per call); the magnetorquers'
+// torque m × B uses the same true field in body axes at tick k and is held over Ts.
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -26,6 +29,7 @@
 #include "vehicle/beacon.hpp"
 #include "vehicle/dynamics.hpp"
 #include "vehicle/environment_torques.hpp"
+#include "vehicle/magnetic_control.hpp"
 #include "vehicle/measurements.hpp"
 #include "vehicle/random.hpp"
 #include "vehicle/sensors.hpp"
@@ -43,6 +47,7 @@ struct SensorSuite {
   bool gps = true;
   bool beacon_sensor = true;
   bool wheel_tachometer = true;  // error-free wheel speeds and torques (§VIII "free-error sensors")
+  bool magnetometer = false;     // three-axis, IGRF-14 field (opt-in: not in the seed's suite)
 };
 
 struct PlantParams {
@@ -58,6 +63,9 @@ struct PlantParams {
   GpsParams gps;
   BeaconSensorParams beacon_sensor;
   EnvironmentTorqueParams environment_torques;  // SRP, drag, residual dipole; all off by default
+  MagnetometerParams magnetometer;    // used when sensors.magnetometer
+  bool magnetorquers = false;         // three orthogonal torque rods along body x, y, z (opt-in)
+  MagnetorquerParams magnetorquer;    // their per-axis dipole limits
   DynamicsState initial_state;        // wheel_speed_rad_s may be left empty: all wheels at rest
 };
 
@@ -70,6 +78,7 @@ struct ActuatorCommand {
   WheelCommandKind wheel_kind = WheelCommandKind::kTorque;
   WheelVector wheel;                              // size = wheel count (empty = all zero)
   Vec3 thruster_torque_body_nm = Vec3::Zero();    // commanded, body axes
+  Vec3 dipole_body_a_m2 = Vec3::Zero();           // commanded magnetorquer dipole (needs magnetorquers)
 };
 
 // What the actuators actually did during the last step (truth, for telemetry).
@@ -77,6 +86,8 @@ struct AppliedActuation {
   WheelVector wheel_duty_cycle;                   // after driver, clamp and dead zone (motor); empty for ideal
   WheelVector wheel_torque_mean_nm;               // mean net torque on each wheel over Ts
   Vec3 thruster_torque_body_nm = Vec3::Zero();    // after saturation / quantisation
+  Vec3 dipole_body_a_m2 = Vec3::Zero();           // after the per-axis limit
+  Vec3 magnetorquer_torque_body_nm = Vec3::Zero(); // m × B_body at the tick, held over Ts
 };
 
 // The environment at this tick, supplied by the caller (environment/ Sun model etc.).
@@ -85,7 +96,8 @@ struct PlantEnvironment {
   std::vector<BeaconTarget> beacons;                    // other vehicles, ascending vehicle id
   // Moon (ECI, m) for the star tracker's Moon cone; NaN: no Moon model (the cone is not applied).
   Vec3 r_moon_eci_m = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-  // Geomagnetic field at the vehicle (ECI, T) for the residual-dipole torque; NaN: none given.
+  // Geomagnetic field at the vehicle (ECI, T) for the residual-dipole torque, the magnetometer and
+  // the magnetorquers; NaN: none given.
   Vec3 b_eci_t = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
@@ -109,14 +121,15 @@ class VehiclePlant {
   const EnvironmentTorques& environment_torques() const { return env_torques_; }
 
   // Sensors sample the current truth (and the environment torques are evaluated there). Throws
-  // std::invalid_argument when the residual dipole is on and env.b_eci_t is not finite. `out` is overwritten; its beacon vector's capacity is reused,
+  // std::invalid_argument when the residual dipole, the magnetometer or the magnetorquers are on and
+  // env.b_eci_t is not finite. `out` is overwritten; its beacon vector's capacity is reused,
   // so after the first call no heap allocation happens while the beacon count does not grow.
   void sense(const PlantEnvironment& env, SensorReadings& out);
   SensorReadings sense(const PlantEnvironment& env);
 
   // Apply the command over one period and advance the truth to the next tick.
   // Throws std::invalid_argument on a wrong wheel-vector size, a non-finite command, or a duty-cycle
-  // command to ideal wheels.
+  // command to ideal wheels, or a dipole command without magnetorquers.
   const DynamicsState& step(const ActuatorCommand& command);
 
  private:
@@ -131,6 +144,8 @@ class VehiclePlant {
   Gyro gyro_;
   Gps gps_;
   BeaconSensor beacon_;
+  Magnetometer magnetometer_;
+  Vec3 b_body_true_t_ = Vec3::Zero();  // the true field at the last sense(), body axes
   DynamicsState x_;
   std::int64_t tick_ = 0;
   AppliedActuation applied_;

@@ -95,4 +95,29 @@ QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_
   return update(obs, n);
 }
 
+QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
+                                      const Vec3& earth_ref, const MagnetometerReading& magnetometer,
+                                      const Vec3& field_ref) {
+  VectorObservation obs[3];
+  std::size_t n = 0;
+  for (const auto* pair : {&sun, &earth}) {
+    const VectorReading& r = *pair;
+    const double sigma = reading_sigma(r);
+    if (!r.valid || !(sigma > 0.0)) continue;
+    obs[n].b_body = body_direction(r);
+    obs[n].r_ref = (pair == &sun) ? sun_ref : earth_ref;
+    obs[n].weight = wahba_weight(sigma, parameters_.weighting);
+    ++n;
+  }
+  const double b = magnetometer.b_body_t.norm();
+  if (magnetometer.valid && magnetometer.sigma_t > 0.0 && b > 0.0 && field_ref.allFinite()) {
+    obs[n].b_body = magnetometer.b_body_t;
+    obs[n].r_ref = field_ref;
+    obs[n].weight = wahba_weight(magnetometer.sigma_t / b, parameters_.weighting);
+    ++n;
+  }
+  if (n < 2) return QMethodResult{};
+  return update(obs, n);
+}
+
 }  // namespace formsim::vehicle

@@ -64,6 +64,10 @@ class QMethodObserver {
   // length); weights from the readings' angle sigmas (RMS of azimuth and elevation σ).
   QMethodResult update(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
                        const Vec3& earth_ref);
+  // The same with a magnetometer reading as a third vector (reference: the model field in ECI, any
+  // length), angular σ = σ_B/‖b‖ (white noise per axis over the field's size); any two valid suffice.
+  QMethodResult update(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
+                       const Vec3& earth_ref, const MagnetometerReading& magnetometer, const Vec3& field_ref);
 
   bool has_estimate() const { return has_estimate_; }
   const Quaternion& estimate() const { return previous_; }

@@ -20,6 +20,7 @@ enum class NoiseStream : std::uint32_t {
   kActuators = 7,
   kInitialState = 8,
   kDisturbance = 9,
+  kMagnetometer = 10,
 };
 
 class Rng {

@@ -133,6 +133,14 @@ void print_summary(const nlohmann::json& s) {
                 num(v["attitude_est_error_final_deg"]), num(v["pointing_error_rms_deg"]), num(v["pointing_error_final_deg"]),
                 num(v["settle_time_s"]), num(v["rate_est_error_rms_deg_s"]));
   }
+  for (auto it = s["vehicles"].begin(); it != s["vehicles"].end(); ++it) {  // opt-in magnetorquers
+    const nlohmann::json& v = *it;
+    if (v.contains("detumble_time_s"))
+      std::printf("  vehicle %s: detumbled below %.3g deg/s after %.5g s (final rate %.4g deg/s)\n", it.key().c_str(),
+                  num(v["detumble_threshold_deg_s"]), num(v["detumble_time_s"]), num(v["rate_final_deg_s"]));
+    if (v.contains("wheel_speed_max_rpm"))
+      std::printf("  vehicle %s: largest wheel speed over the run %.5g rpm\n", it.key().c_str(), num(v["wheel_speed_max_rpm"]));
+  }
   if (s.contains("formation")) {
     const nlohmann::json& f = s["formation"];
     std::printf("  formation: max pairwise angle %.4g -> %.4g deg, aligned after %.5g s; relative-attitude RMS",
