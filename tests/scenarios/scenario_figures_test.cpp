@@ -407,6 +407,83 @@ TEST(Figures, DisturbanceTorquesAt500KmHaveTheOrderOfMagnitudeOfSmad) {
   EXPECT_LT(metric(run("pointing-disturbances-leo"), "pointing_error_rms_deg"), 0.01);
 }
 
+// |ω| of each telemetry row, deg/s.
+std::vector<double> true_rate_deg_s(const CsvTable& t) {
+  const std::vector<double> x = t.column("w_true_x_rad_s"), y = t.column("w_true_y_rad_s"), z = t.column("w_true_z_rad_s");
+  std::vector<double> r(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) r[i] = std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]) / kDeg;
+  return r;
+}
+
+TEST(Figures, BDotDetumblesFromFiveDegreesPerSecondBelowATenthAndSaysWhen) {
+  // detumble-bdot.toml (issue 12): 5°/s about a random axis, 10 A·m² magnetorquers, gyro-aided
+  // B-dot, two orbits at 500 km. The summary's detumble time is the first time from which the true
+  // rate stays below 0.1°/s to the end: checked here against the telemetry row by row, and the
+  // rate must stay there for at least the last 10 minutes (not a pass through on the last tick).
+  // Seed 1: 6013.7 s, final rate 0.0093°/s.
+  const json& s = run("detumble-bdot");
+  const Scenario sc = scenario("detumble-bdot");
+  const CsvTable t = read_csv((fs::path(out_dir("detumble-bdot", 1)) / "telemetry" / "vehicle-1.csv").string());
+  const std::vector<double> time = t.column("t_s"), rate = true_rate_deg_s(t);
+  EXPECT_NEAR(rate.front(), 5.0, 1e-3);
+  ASSERT_TRUE(s["vehicles"]["1"]["detumble_time_s"].is_number());
+  const double detumbled = metric(s, "detumble_time_s");
+  RecordProperty("detumble_time_s", std::to_string(detumbled));
+  EXPECT_LT(detumbled, sc.duration_s - 600.0);
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (time[i] >= detumbled) {
+      ASSERT_LT(rate[i], 0.1) << "t = " << time[i];
+    } else if (i + 1 < time.size() && time[i + 1] >= detumbled) {
+      EXPECT_GE(rate[i], 0.1) << "the tick before the detumble time";
+    }
+  }
+  EXPECT_LT(metric(s, "rate_final_deg_s"), 0.1);
+}
+
+TEST(Figures, MagnetorquersKeepTheWheelsBelowHalfTheirLimitForThreeOrbitsAtTheWheelOnlyPointing) {
+  // momentum-magnetorquers.toml (issue 12): a constant (3.5, −2, 1.5)e-4 N·m body torque at 500 km,
+  // MLQR on the wheels. Wheel-only (the same file with vehicle.1.magnetorquers.enabled = false, as
+  // `--set` does) the wheels absorb it all and the x wheel reaches its 1500 rpm limit within the
+  // run. With the cross-product law the largest wheel speed over the whole run (3.2 orbits) must
+  // stay below 50 % of the limit, and the pointing RMS (summary window, 300 s to the end) within 2×
+  // the wheel-only figure, measured over the part of the wheel-only run where the wheels still hold
+  // (300 s to 3 orbits, before the saturation; the whole wheel-only run is far worse, 0.97°).
+  // Seed 1: largest wheel speed 126.9 rpm (8.5 %); pointing RMS 0.108° with magnetorquers, 0.134° wheel-only
+  // (whose wheels pass 750 rpm at 8669 s and 95 % of the limit at 16 483 s).
+  const Scenario sc = scenario("momentum-magnetorquers");
+  const double orbit_s = 5677.0, limit_rpm = sc.vehicles.front().plant.dynamics.wheel.synchronous_speed_rad_s / (3.14159265358979323846 / 30.0);
+  ASSERT_GE(sc.duration_s, 3.0 * orbit_s);
+  const json& with = run("momentum-magnetorquers");
+  const double max_rpm = metric(with, "wheel_speed_max_rpm");
+  RecordProperty("wheel_speed_max_rpm", std::to_string(max_rpm));
+  EXPECT_LT(max_rpm, 0.5 * limit_rpm);
+
+  const Scenario wheel_only = load_scenario((fs::path(FORMSIM_SCENARIO_DIR) / "momentum-magnetorquers.toml").string(),
+                                            {{"vehicle.1.magnetorquers.enabled", "false"}});
+  ASSERT_FALSE(wheel_only.vehicles.front().plant.magnetorquers);
+  const std::string dir = out_dir("momentum-wheel-only", 1);
+  fs::remove_all(dir);
+  run_inprocess(wheel_only, dir);
+  const CsvTable t = read_csv((fs::path(dir) / "telemetry" / "vehicle-1.csv").string());
+  const std::vector<double> time = t.column("t_s"), point = t.column("pointing_error_deg");
+  double wheel_only_max = 0.0;
+  for (int i = 1; i <= 3; ++i)
+    for (double v : t.column("wheel_speed_rpm_" + std::to_string(i))) wheel_only_max = std::max(wheel_only_max, std::abs(v));
+  EXPECT_GT(wheel_only_max, 0.95 * limit_rpm) << "the disturbance must saturate the wheels within the run";
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (time[i] < sc.steady_state_start_s || time[i] >= 3.0 * orbit_s) continue;
+    sum += point[i] * point[i];
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  const double wheel_only_rms = std::sqrt(sum / n);
+  RecordProperty("pointing_rms_wheel_only_deg", std::to_string(wheel_only_rms));
+  RecordProperty("pointing_rms_magnetorquers_deg", std::to_string(metric(with, "pointing_error_rms_deg")));
+  EXPECT_LE(metric(with, "pointing_error_rms_deg"), 2.0 * wheel_only_rms);
+}
+
 TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst) {
   // §VIII (Figs. 16-18): the converse strategy aligns the group first; the strategies that make the
   // deputies wait for or follow the chief are the slowest. Paired per seed: formation-converse.toml
