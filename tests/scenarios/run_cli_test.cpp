@@ -175,6 +175,12 @@ TEST(RunCli, MalformedScenariosAreRejectedNamingFileKeyAndProblem) {
   expect_rejected(bad("bad-enum"), "bad-enum.toml:5: vehicle[0].estimator.attitude: \"ukf\" is not one of");
   expect_rejected(bad("wheel-control-without-wheels"),
                   "wheel-control-without-wheels.toml:9: vehicle[0].controller.actuator: wheel control needs at least 3 wheels");
+  expect_rejected(bad("magnetorquers-without-magnetometer"),
+                  "magnetorquers-without-magnetometer.toml:7: vehicle[0].magnetorquers.law: the magnetorquers' law needs the magnetometer");
+  expect_rejected(bad("bdot-beside-a-controller"),
+                  "bdot-beside-a-controller.toml:10: vehicle[0].magnetorquers.law: B-dot detumbling is the vehicle's only control");
+  expect_rejected(bad("magnetometer-without-noise-in-the-mekf"),
+                  "magnetometer-without-noise-in-the-mekf.toml:8: vehicle[0].estimator.observations: the MEKF weighs the magnetometer by its noise");
   expect_rejected((work_dir() / "no-such-file.toml").string(), "no-such-file.toml: no such scenario file");
 }
 
