@@ -177,11 +177,15 @@ TEST(Scenario, EstimatorsNeedTheirSensors) {
       "[[vehicle]]\nid = 1\n[vehicle.sensors]\nsun = { enabled = false }\nhorizon = { enabled = false }\n"
       "star_tracker = { enabled = false }\n[vehicle.estimator]\nattitude = \"mekf\"\n");
   EXPECT_EQ(mekf, "s.toml:7: vehicle[0].estimator.observations: the MEKF has no observation: enable a Sun sensor, horizon "
-                  "sensor or star tracker and list it");
+                  "sensor, star tracker or magnetometer and list it");
   EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.sensors]\nhorizon = { enabled = false }\n[vehicle.estimator]\n"
                      "attitude = \"qmethod\"\n"),
-            "s.toml:6: vehicle[0].estimator.attitude: qmethod needs the Sun sensor and the horizon sensor "
-            "(vehicle.sensors.sun / .horizon enabled)");
+            "s.toml:6: vehicle[0].estimator.attitude: qmethod needs two of the Sun sensor, the horizon sensor and a "
+            "magnetometer (vehicle.sensors.sun / .horizon / .magnetometer)");
+  // With a magnetometer instead of the horizon sensor the q-method has its two vectors.
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.sensors]\nhorizon = { enabled = false }\n"
+                     "magnetometer = { sigma_nt = 50 }\n[vehicle.estimator]\nattitude = \"qmethod\"\n"),
+            "");
   EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.sensors]\nstar_tracker = { enabled = false }\n[vehicle.estimator]\n"
                      "observations = [\"star_tracker\"]\n"),
             "s.toml:6: vehicle[0].estimator.observations: lists \"star_tracker\" but vehicle.sensors.star_tracker is disabled");
