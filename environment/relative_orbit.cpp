@@ -58,4 +58,30 @@ OrbitState without_drift(const OrbitState& chief, const OrbitState& deputy, doub
   return OrbitState{deputy.r_eci_m, deputy.v_eci_m_s + s * y};
 }
 
+double mean_anomaly_from_true(double nu, double e) {
+  // tan(E/2) = √((1 − e)/(1 + e)) tan(ν/2), M = E − e sin E (the half-angle form keeps the branch).
+  const double ecc = 2.0 * std::atan2(std::sqrt(1.0 - e) * std::sin(0.5 * nu), std::sqrt(1.0 + e) * std::cos(0.5 * nu));
+  return ecc - e * std::sin(ecc);
+}
+
+double true_anomaly_from_mean(double m, double e) {
+  const double ecc = solve_kepler_elliptic(m, e);
+  return 2.0 * std::atan2(std::sqrt(1.0 + e) * std::sin(0.5 * ecc), std::sqrt(1.0 - e) * std::cos(0.5 * ecc));
+}
+
+OrbitState deputy_from_relative_elements(const OrbitState& chief, const RelativeElements& d, double mu_m3_s2) {
+  const ClassicalElements c = elements_from_state(chief, mu_m3_s2);
+  ClassicalElements k;
+  k.a_m = c.a_m + d.da_m;
+  k.e = c.e + d.de;
+  k.i_rad = c.i_rad + d.di_rad;
+  if (!(k.a_m > 0.0) || !(k.e >= 0.0 && k.e < 1.0) || !(k.i_rad >= 0.0 && k.i_rad <= kPi))
+    throw std::invalid_argument("relative elements: the deputy's a, e or i is not an elliptic orbit's (a > 0, 0 <= e < 1, 0 <= i <= 180 deg)");
+  k.raan_rad = c.raan_rad + d.draan_rad;
+  k.arg_periapsis_rad = c.arg_periapsis_rad + d.darg_periapsis_rad;
+  const double m = mean_anomaly_from_true(c.true_anomaly_rad, c.e) + d.dmean_anomaly_rad;
+  k.true_anomaly_rad = true_anomaly_from_mean(std::remainder(m, 2.0 * kPi), k.e);
+  return state_from_elements(k, mu_m3_s2);
+}
+
 }  // namespace formsim::environment

@@ -31,4 +31,26 @@ RelativeState relative_from_deputy(const OrbitState& chief, const OrbitState& de
 // two-body). Throws std::invalid_argument when no along-track change reaches that energy.
 OrbitState without_drift(const OrbitState& chief, const OrbitState& deputy, double mu_m3_s2 = kEarthGmM3_S2);
 
+// Relative orbital elements: the deputy's classical elements minus the chief's (Alfriend et al.,
+// "Spacecraft Formation Flying", §2.6, the "orbital element differences"): δa, δe, δi, δΩ, δω and
+// the mean-anomaly difference δM. For a near-circular chief of semi-major axis a, to first order:
+// radial amplitude a δe and along-track 2 a δe (the Clohessy–Wiltshire 2:1 ellipse), cross-track
+// amplitude a √(δi² + sin² i δΩ²), along-track offset a (δω + δM + cos i δΩ); δa = 0 is the two-body
+// no-drift condition (equal energies). The chief's elements follow the singular-case conventions of
+// elements_from_state (circular: ω = 0, ν the argument of latitude).
+struct RelativeElements {
+  double da_m = 0.0;
+  double de = 0.0;
+  double di_rad = 0.0;
+  double draan_rad = 0.0;
+  double darg_periapsis_rad = 0.0;
+  double dmean_anomaly_rad = 0.0;
+};
+// Throws std::invalid_argument when the deputy's elements are not an elliptic orbit (e outside
+// [0, 1), a ≤ 0, i outside [0, π]).
+OrbitState deputy_from_relative_elements(const OrbitState& chief, const RelativeElements& d,
+                                         double mu_m3_s2 = kEarthGmM3_S2);
+double mean_anomaly_from_true(double true_anomaly_rad, double e);
+double true_anomaly_from_mean(double mean_anomaly_rad, double e);
+
 }  // namespace formsim::environment

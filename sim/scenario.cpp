@@ -481,10 +481,27 @@ void read_orbit(const TableReader& v, VehicleSpec& spec) {
   environment::RelativeState rel;
   rel.rho_lvlh_m = read_vec3(*t, "position_lvlh_m", Vec3::Zero());
   rel.rho_dot_lvlh_m_s = read_vec3(*t, "velocity_lvlh_m_s", Vec3::Zero());
-  const bool no_drift = t->boolean("no_drift", true);
+  // Or relative orbital elements (the deputy's classical elements minus the chief's).
+  static const char* const kElementKeys[] = {"delta_a_m", "delta_e", "delta_i_deg", "delta_raan_deg",
+                                             "delta_arg_periapsis_deg", "delta_mean_anomaly_deg"};
+  bool by_elements = false;
+  for (const char* k : kElementKeys) by_elements = by_elements || t->has(k);
+  if (by_elements && (t->has("position_lvlh_m") || t->has("velocity_lvlh_m_s")))
+    t->fail("position_lvlh_m", "give either the LVLH state or the relative elements (delta_*), not both");
+  environment::RelativeElements roe;
+  roe.da_m = t->number("delta_a_m", 0.0);
+  roe.de = t->number("delta_e", 0.0);
+  roe.di_rad = t->number("delta_i_deg", 0.0) * kDeg;
+  roe.draan_rad = t->number("delta_raan_deg", 0.0) * kDeg;
+  roe.darg_periapsis_rad = t->number("delta_arg_periapsis_deg", 0.0) * kDeg;
+  roe.dmean_anomaly_rad = t->number("delta_mean_anomaly_deg", 0.0) * kDeg;
+  const bool no_drift = t->boolean("no_drift", !by_elements);
+  if (by_elements && no_drift && roe.da_m != 0.0)
+    t->fail("no_drift", "with relative elements the no-drift condition is delta_a_m = 0; give one or the other");
   t->reject_unknown_keys();
   try {
-    environment::OrbitState d = environment::deputy_from_relative(reference, rel);
+    environment::OrbitState d = by_elements ? environment::deputy_from_relative_elements(reference, roe)
+                                            : environment::deputy_from_relative(reference, rel);
     if (no_drift) d = environment::without_drift(reference, d);
     x.r_eci_m = d.r_eci_m;
     x.v_eci_m_s = d.v_eci_m_s;

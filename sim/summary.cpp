@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "environment/constants.hpp"
+#include "environment/orbit.hpp"
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
 #include "sim/telemetry.hpp"
@@ -59,8 +60,32 @@ double last(const std::vector<double>& v) { return v.empty() ? kNaN : v.back(); 
 // Per other vehicle: separation at the first and last row, its range, and the largest deviation
 // from the first value in percent (the "formation holds" figure); ticks without the beacon (NaN)
 // are counted, not averaged over.
+// Secular drift of a separation (the J2 drift report): an energy-matched relative orbit closes
+// every period in two-body, so the change of the separation over the largest whole number n of
+// orbital periods T in the run (T of the vehicle's initial osculating orbit), divided by n, is the
+// drift per orbit the physics adds (J2 with `j2 = true`). d(nT) is the tick nearest nT (half a step
+// off at most: millimetres at formation speeds). NaN for a run shorter than one period.
+double drift_per_orbit(const std::vector<double>& time, const std::vector<double>& d, double period_s) {
+  if (d.empty() || !std::isfinite(period_s) || !(period_s > 0.0)) return kNaN;
+  const double orbits = std::floor((time.back() - time.front()) / period_s);
+  if (!(orbits >= 1.0)) return kNaN;
+  const double at = time.front() + orbits * period_s;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < time.size(); ++i)
+    if (std::abs(time[i] - at) < std::abs(time[k] - at)) k = i;
+  return (d[k] - d.front()) / orbits;
+}
+
 nlohmann::json separation_summary(const CsvTable& t, const VehicleSpec& spec) {
   nlohmann::json out = nlohmann::json::object();
+  const std::vector<double> time = t.column("t_s");
+  const vehicle::DynamicsState& x0 = spec.plant.initial_state;
+  double period_s = kNaN;
+  try {
+    period_s = environment::orbital_period_s(environment::elements_from_state({x0.r_eci_m, x0.v_eci_m_s}).a_m);
+  } catch (const std::invalid_argument&) {
+    // not an elliptic orbit: no period to report the drift in
+  }
   for (VehicleId o : spec.separation_to) {
     const std::vector<double> d = t.column("separation_" + std::to_string(o) + "_m");
     double lo = kNaN, hi = kNaN, dev = 0.0;
@@ -82,6 +107,7 @@ nlohmann::json separation_summary(const CsvTable& t, const VehicleSpec& spec) {
     j["max_m"] = number_or_null(hi);
     j["max_deviation_percent"] = number_or_null(std::isfinite(d0) ? dev : kNaN);
     j["ticks_without_beacon"] = missing;
+    j["drift_m_per_orbit"] = number_or_null(drift_per_orbit(time, d, period_s));
     out[std::to_string(o)] = j;
   }
   return out;

@@ -98,5 +98,71 @@ TEST(RelativeOrbit, EnergyMatchedRelativeOrbitClosesEveryPeriod) {
   EXPECT_GT((d.rho_lvlh_m - rel.rho_lvlh_m).norm(), 500.0);
 }
 
+// Largest |x|, |y|, |z| of the deputy in the chief's LVLH over one chief period (two-body).
+Eigen::Vector3d lvlh_amplitudes(const OrbitState& chief, const OrbitState& deputy, double period) {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 720; ++i) {
+    const double t = i * period / 720.0;
+    a = a.cwiseMax(relative_from_deputy(propagate_kepler(chief, t), propagate_kepler(deputy, t)).rho_lvlh_m.cwiseAbs());
+  }
+  return a;
+}
+
+TEST(RelativeElements, ZeroDifferencesGiveTheChief) {
+  // The element round trip (state → elements → mean anomaly → state): 1e-6 m of 7000 km is round-off.
+  const OrbitState chief = seed001_initial_state();
+  const OrbitState d = deputy_from_relative_elements(chief, RelativeElements{});
+  EXPECT_LT((d.r_eci_m - chief.r_eci_m).norm(), 1e-6);
+  EXPECT_LT((d.v_eci_m_s - chief.v_eci_m_s).norm(), 1e-9);
+  for (double nu : {0.3, 2.0, -2.5})
+    for (double e : {0.0, 0.034, 0.6}) EXPECT_NEAR(true_anomaly_from_mean(mean_anomaly_from_true(nu, e), e), nu, 1e-12);
+}
+
+TEST(RelativeElements, FirstOrderAmplitudesForACircularChief) {
+  // Circular chief at a = 7000 km (i = 0.3 rad). δe = 1e-5 alone: radial amplitude a δe = 70 m,
+  // along-track 2 a δe = 140 m; δi = 1e-5 alone: cross-track a δi = 70 m; δΩ = 1e-5 alone:
+  // cross-track a sin i δΩ = 20.7 m. Those are the linear (Clohessy–Wiltshire) amplitudes; the
+  // exact two-body motion differs by terms of relative order δe, δi (1e-5) and ρ/a (1e-5), so 1e-3
+  // relative bounds them with room; the sampling (720 points per orbit) misses a peak by at most
+  // 1 − cos(π/720) = 1e-5 relative. δa = 0 in all: equal energies (1e-12 relative: round-off of
+  // the element conversions), no drift.
+  const double a = 7000e3;
+  const OrbitState chief = circular_chief(a);
+  const double period = orbital_period_s(a);
+  RelativeElements de;
+  de.de = 1e-5;
+  const OrbitState d1 = deputy_from_relative_elements(chief, de);
+  const Eigen::Vector3d a1 = lvlh_amplitudes(chief, d1, period);
+  EXPECT_NEAR(a1.x(), a * 1e-5, 1e-3 * a * 1e-5);
+  EXPECT_NEAR(a1.y(), 2.0 * a * 1e-5, 1e-3 * 2.0 * a * 1e-5);
+  EXPECT_LT(a1.z(), 1e-3 * a * 1e-5);
+  EXPECT_NEAR(specific_energy_m2_s2(d1), specific_energy_m2_s2(chief), 1e-12 * std::abs(specific_energy_m2_s2(chief)));
+  RelativeElements di;
+  di.di_rad = 1e-5;
+  const Eigen::Vector3d a2 = lvlh_amplitudes(chief, deputy_from_relative_elements(chief, di), period);
+  EXPECT_NEAR(a2.z(), a * 1e-5, 1e-3 * a * 1e-5);
+  EXPECT_LT(a2.x(), 1e-3 * a * 1e-5);
+  RelativeElements dr;
+  dr.draan_rad = 1e-5;
+  const Eigen::Vector3d a3 = lvlh_amplitudes(chief, deputy_from_relative_elements(chief, dr), period);
+  EXPECT_NEAR(a3.z(), a * std::sin(0.3) * 1e-5, 1e-3 * a * 1e-5);
+  // A mean-anomaly difference alone is a pure along-track offset a δM, constant in two-body.
+  RelativeElements dm;
+  dm.dmean_anomaly_rad = 1e-5;
+  const Eigen::Vector3d a4 = lvlh_amplitudes(chief, deputy_from_relative_elements(chief, dm), period);
+  EXPECT_NEAR(a4.y(), a * 1e-5, 1e-3 * a * 1e-5);
+  EXPECT_LT(a4.x(), 1e-3 * a * 1e-5);
+}
+
+TEST(RelativeElements, RejectsElementsThatAreNoEllipse) {
+  const OrbitState chief = circular_chief(7000e3);
+  RelativeElements bad;
+  bad.de = -1e-3;  // e < 0 around a circular chief
+  EXPECT_THROW(deputy_from_relative_elements(chief, bad), std::invalid_argument);
+  bad.de = 0.0;
+  bad.da_m = -8000e3;
+  EXPECT_THROW(deputy_from_relative_elements(chief, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace formsim::environment

@@ -172,6 +172,34 @@ TEST(Scenario, NonUnitQuaternionStatesTheTolerance) {
   EXPECT_NE(e.find("by more than 1e-3"), std::string::npos) << e;
 }
 
+TEST(Scenario, RelativeElementsPlaceTheVehicleByElementDifferences) {
+  // A mean-anomaly difference δM alone on the §VIII orbit (apoapsis, e ≈ 0.034): the deputy is on
+  // the same orbit, δM later, so its energy is the chief's (δa = 0: no drift; 1e-7 of 2.1e7 m²/s²
+  // is the element round trip) and it is about r_a δν ahead, with δν = δM (1 − e)²/(1 − e²)^{3/2} at
+  // apoapsis (dν/dM = (1 + e cos ν)²/(1 − e²)^{3/2}, cos ν = −1): 1e-5 deg of δM gives 1.53 m; 1 % covers the
+  // chord-versus-arc and first-order terms (1e-7 relative) with room.
+  const Scenario s = parse_scenario(
+      "[[vehicle]]\nid = 1\n[[vehicle]]\nid = 2\n[vehicle.relative_orbit]\ndelta_mean_anomaly_deg = 1e-5\n", "roe.toml");
+  const vehicle::DynamicsState& a = s.vehicle(1).plant.initial_state;
+  const vehicle::DynamicsState& b = s.vehicle(2).plant.initial_state;
+  const auto energy = [](const vehicle::DynamicsState& x) {
+    return 0.5 * x.v_eci_m_s.squaredNorm() - environment::kEarthGmM3_S2 / x.r_eci_m.norm();
+  };
+  EXPECT_NEAR(energy(b), energy(a), 1e-7);
+  const double e = 1.0 - 9.4e6 * 6400.0 * 6400.0 / environment::kEarthGmM3_S2;  // r_a v_a² / μ = 1 − e at apoapsis
+  const double dnu = 1e-5 * environment::kDegToRad * (1.0 - e) * (1.0 - e) / std::pow(1.0 - e * e, 1.5);
+  EXPECT_NEAR((b.r_eci_m - a.r_eci_m).norm(), 9.4e6 * dnu, 0.01 * 9.4e6 * dnu);
+  EXPECT_TRUE(s.vehicle(2).relative_orbit);
+  // Not with the LVLH state; δa with no_drift is refused (it is the drift).
+  EXPECT_EQ(error_of("[[vehicle]]\nid = 1\n[vehicle.relative_orbit]\nposition_lvlh_m = [1, 0, 0]\ndelta_e = 1e-5\n"),
+            "s.toml:4: vehicle[0].relative_orbit.position_lvlh_m: give either the LVLH state or the relative elements "
+            "(delta_*), not both");
+  EXPECT_NE(error_of("[[vehicle]]\nid = 1\n[vehicle.relative_orbit]\ndelta_a_m = 10\nno_drift = true\n").find("delta_a_m = 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[vehicle]]\nid = 1\n[vehicle.relative_orbit]\ndelta_e = -0.5\n").find("not an elliptic orbit"),
+            std::string::npos);
+}
+
 TEST(Scenario, EstimatorsNeedTheirSensors) {
   const std::string mekf = error_of(
       "[[vehicle]]\nid = 1\n[vehicle.sensors]\nsun = { enabled = false }\nhorizon = { enabled = false }\n"

@@ -335,6 +335,31 @@ TEST(Figures, FormationOneOrbitHoldsTheTriangleForAWholeOrbit) {
   EXPECT_GT(smallest, 50.0);  // an equilateral triangle distorted by the eccentricity (57.5° seen)
 }
 
+TEST(Figures, FormationOneOrbitReportsTheDriftJ2AddsToItsSeparations) {
+  // The J2 drift report (summary separations.*.drift_m_per_orbit: the change of a separation over
+  // whole orbital periods, per period). In two-body the energy-matched relative orbits close, so
+  // it is zero up to sampling d(nT) at the nearest tick: half a step times the separation's rate
+  // (< 0.05 s × 0.08 m/s = 4 mm). With `j2 = true` on every vehicle (as `--set` does) the physics
+  // adds a drift the report must show above that bound (seed 1: −6.2, +7.1 and −0.3 cm per orbit
+  // for 1-2, 1-3, 2-3). The size is not checked against a differential-J2 closed form here.
+  const json& two_body = run("formation-one-orbit");
+  for (const char* v : {"1", "2", "3"})
+    for (const auto& [other, d] : two_body["vehicles"][v]["separations"].items())
+      EXPECT_LT(std::abs(d["drift_m_per_orbit"].get<double>()), 4e-3) << v << "-" << other;
+  const Scenario j2 = load_scenario((fs::path(FORMSIM_SCENARIO_DIR) / "formation-one-orbit.toml").string(),
+                                    {{"vehicle.1.j2", "true"}, {"vehicle.2.j2", "true"}, {"vehicle.3.j2", "true"}});
+  const std::string dir = out_dir("formation-one-orbit-j2", 1);
+  fs::remove_all(dir);
+  run_inprocess(j2, dir);
+  const json s = summarize(dir, j2, RunInfo{});
+  double largest = 0.0;
+  for (const char* v : {"1", "2", "3"})
+    for (const auto& [other, d] : s["vehicles"][v]["separations"].items())
+      largest = std::max(largest, std::abs(d["drift_m_per_orbit"].get<double>()));
+  RecordProperty("j2_largest_drift_m_per_orbit", std::to_string(largest));
+  EXPECT_GT(largest, 5.0 * 4e-3);
+}
+
 TEST(Figures, StarTrackerBlindedExactlyInsideItsConesAndTheMekfRidesThrough) {
   // mekf-startracker-blinded.toml: the boresight sweeps through the Sun at 0.5°/s. The reading is
   // invalid exactly on the ticks whose true angle is inside a cone (30° Sun, 20° Earth limb, 10°
