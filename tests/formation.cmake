@@ -49,6 +49,10 @@ formsim_formation_test(formation_strategy_deputies_relative 120 strategy formati
                        --max-angle 0.05 --target-error 0.05 --aligned-before 250 --phase 2)
 formsim_formation_test(formation_strategy_six_vehicles 150 strategy formation-six mixed
                        --max-angle 0.05 --target-error 0.05 --aligned-before 150 --phase 4)
+# formation-converse with a magnetometer in the chief's MEKF (issue 12): every process evaluates
+# IGRF-14 itself; same hash over DDS, and the converse figures of formation-converse (76.6 s).
+formsim_formation_test(formation_strategy_converse_magnetometer 120 strategy formation-magnetometer mixed
+                       --max-angle 0.05 --target-error 0.05 --aligned-before 100 --phase 4)
 
 # Relative attitude (Fig. 15) within a factor 2 of σ21, σ13, σ32 = 0.0015, 0.0015, 0.0014 deg.
 formsim_formation_test(formation_relative_attitude_rms 120 relative)
