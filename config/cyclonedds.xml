@@ -6,7 +6,7 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>
+      <MaxAutoParticipantIndex>39</MaxAutoParticipantIndex>
       <Peers><Peer address="127.0.0.1"/></Peers>
     </Discovery>
   </Domain>

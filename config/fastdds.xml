@@ -5,7 +5,7 @@
       <transport_descriptor>
         <transport_id>formsim_udp</transport_id>
         <type>UDPv4</type>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <maxInitialPeersRange>40</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>formsim_shm</transport_id>

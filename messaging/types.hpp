@@ -168,8 +168,8 @@ inline constexpr std::uint32_t kEstimatorKindCount = 3;
 
 // Sequence bounds of the IDL (sequence<T, N>).
 inline constexpr std::size_t kMaxWheels = 8;
-inline constexpr std::size_t kMaxLosPerState = 16;
 inline constexpr std::size_t kMaxFormationVehicles = 32;
+inline constexpr std::size_t kMaxLosPerState = kMaxFormationVehicles - 1;  // the LOS to every other vehicle
 inline constexpr std::size_t kMaxRoster = kMaxFormationVehicles + 1;  // the vehicles and the coordinator
 
 // One focal-plane LOS of another vehicle's beacon, in the observer's body frame (nested in VehicleState).

@@ -16,7 +16,7 @@ namespace formsim::sim {
 
 namespace {
 constexpr char kMagic[4] = {'F', 'S', 'J', '1'};
-constexpr std::uint32_t kMaxRecordBytes = 1u << 24;  // far above any tick's input (17 reports × 16 LOS)
+constexpr std::uint32_t kMaxRecordBytes = 1u << 24;  // far above any tick's input (32 reports × 31 LOS, ≈ 140 KB)
 
 std::uint32_t fnv1a(const std::uint8_t* p, std::size_t n) {
   std::uint32_t h = 2166136261u;

@@ -59,7 +59,7 @@ inline constexpr std::uint32_t kHealthSensorFault = 1u << 2;
 inline constexpr std::uint32_t kHealthLosLost = 1u << 3;
 
 inline constexpr std::size_t kMaxWheelsOnWire = 8;    // bound of wheel_speed_rad_s (IDL sequence<double, 8>)
-inline constexpr std::size_t kMaxLosPerReport = 16;   // bound of VehicleReportValue::los
+inline constexpr std::size_t kMaxLosPerReport = 31;   // bound of VehicleReportValue::los (IDL sequence<LosMeasurement, 31>)
 static_assert(kMaxFormationSize == kMaxLosPerReport + 1, "a formation's vehicle reports the lines of sight to all others");
 
 // A vehicle's beacon at one tick: its TRUE position, which the other vehicles' focal-plane model
@@ -249,5 +249,9 @@ struct PairName {
   VehicleId second = 0;
 };
 std::vector<PairName> formation_pairs(const std::vector<VehicleId>& ids);
+// The pairs whose relative attitude the coordinator determines and writes (rel_<name>_* columns of
+// coordinator.csv): every formation pair, or with `relative_pairs = "chief"` those of the
+// scenario's chief (a promoted chief's pairs are determined, but have no columns).
+std::vector<PairName> coordinator_pairs(const Scenario& sc);
 
 }  // namespace formsim::sim

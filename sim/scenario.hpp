@@ -113,9 +113,10 @@ struct CoordinatorSpec {
 };
 
 // Bounds of a scenario: every vehicle writes a telemetry file, and a formation's vehicle reports
-// the lines of sight to at most kMaxLosPerReport = 16 others (sim/node.hpp).
+// the lines of sight to at most kMaxLosPerReport = 31 others (sim/node.hpp); the coordinator's
+// GroupTargets carries at most 32 targets (idl/formsim.idl).
 inline constexpr std::size_t kMaxScenarioVehicles = 256;
-inline constexpr std::size_t kMaxFormationSize = 17;
+inline constexpr std::size_t kMaxFormationSize = 32;
 
 // [dispersions]: 1σ of what each Monte-Carlo run draws per vehicle (sim/dispersions.hpp); 0 = none.
 struct DispersionSpec {

@@ -30,7 +30,7 @@ void to_wire(const sim::VehicleTickOutput& out, m::VehicleState& s) {
   s.has_inertial_attitude = r.has_inertial_attitude;
   s.active_estimator = static_cast<m::EstimatorKind>(r.active_estimator);
   s.los.clear();
-  for (const sim::LosValue& l : r.los) {  // ≤ kMaxLosPerReport = 16
+  for (const sim::LosValue& l : r.los) {  // ≤ kMaxLosPerReport = 31
     m::LosMeasurement w;
     w.target_id = m::vehicle_participant_id(l.target_id);
     w.alpha_focal = l.alpha_focal;

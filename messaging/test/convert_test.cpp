@@ -79,6 +79,35 @@ TEST(MessagingConvert, ParticipantStatusRoundTripsBitExactly) { expect_round_tri
 TEST(MessagingConvert, RunControlRoundTripsBitExactly) { expect_round_trips<RunControl>(); }
 TEST(MessagingConvert, TruthTelemetryRoundTripsBitExactly) { expect_round_trips<TruthTelemetry>(); }
 
+TEST(MessagingConvert, AStateOfA32VehicleFormationRoundTripsBitExactly) {
+  // The largest formation: 31 LOS (every other vehicle), the bound of VehicleState.los on both
+  // vendors; the largest GroupTargets: 32 targets and 32 beacons.
+  VehicleState s = make_sample<VehicleState>(8, "vehicle-32", "vehicle-32");
+  s.los.clear();
+  for (std::uint64_t k = 0; k < kMaxLosPerState; ++k)
+    s.los.push_back(make_sample<VehicleState>(3 * k + 1, "x", "x", "vehicle-" + std::to_string(k + 1)).los[0]);  // index % 3 = 1: one LOS
+  ASSERT_EQ(s.los.size(), 31u);
+  EXPECT_TRUE(same_bits(s, via_fastdds(s)));
+  EXPECT_TRUE(same_bits(s, via_fastdds_cdr(s)));
+  EXPECT_TRUE(same_bits(s, via_cyclonedds(s)));
+  GroupTargets t = make_sample<GroupTargets>(8, "vehicle-1", "coordinator", "vehicle-2");  // even index: two targets
+  ASSERT_FALSE(t.targets.empty());
+  ASSERT_FALSE(t.beacons.empty());
+  const GroupTarget target = t.targets[0];
+  const BeaconEmission beacon = t.beacons[0];
+  t.targets.clear();
+  t.beacons.clear();
+  for (std::size_t k = 0; k < kMaxFormationVehicles; ++k) {
+    t.targets.push_back(target);
+    t.targets[k].vehicle_id = "vehicle-" + std::to_string(k + 1);
+    t.beacons.push_back(beacon);
+    t.beacons[k].vehicle_id = t.targets[k].vehicle_id;
+  }
+  EXPECT_TRUE(same_bits(t, via_fastdds(t)));
+  EXPECT_TRUE(same_bits(t, via_fastdds_cdr(t)));
+  EXPECT_TRUE(same_bits(t, via_cyclonedds(t)));
+}
+
 TEST(MessagingConvert, SpecialDoublesAndBadValuesSurviveForTheReaderToJudge) {
   // The conversion must not "fix" anything: NaN payloads, infinities, -0, subnormals, out-of-range
   // enums and wrong schema numbers reach validation unchanged.
@@ -143,10 +172,10 @@ TEST(MessagingConvert, OverlongWireFieldsAreInvalidNotTruncated) {
   std::memset(c.vehicle_id, 'z', sizeof c.vehicle_id);
   EXPECT_EQ(cyclonedds::from_cyclone(c, out), RejectReason::kInvalidField);
 
-  // Seventeen LOS and 33 targets are over their bounds (16, 32) on both back ends.
+  // 32 LOS and 33 targets are over their bounds (31, 32) on both back ends.
   ::formsim::VehicleState gen_los;
   fastdds::to_fastdds(make_sample<VehicleState>(2, "vehicle-1", "src"), gen_los);
-  gen_los.los().resize(17);
+  gen_los.los().resize(32);
   EXPECT_EQ(fastdds::from_fastdds(gen_los, out), RejectReason::kInvalidField);
   ::formsim::GroupTargets gen_targets;
   fastdds::to_fastdds(make_sample<GroupTargets>(2, "vehicle-1", "src"), gen_targets);

@@ -212,11 +212,13 @@ TEST(Scenario, StructuralErrors) {
 
 TEST(Scenario, VehicleIdsAndCountsAreBounded) {
   EXPECT_EQ(error_of("[[vehicle]]\nid = 0\n"), "s.toml:2: vehicle[0].id: must be in [1, 4294967295]");
-  std::string eighteen = "[coordinator]\nstrategy = \"converse\"\n";
-  for (int i = 1; i <= 18; ++i) eighteen += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
-  EXPECT_EQ(error_of(eighteen),
-            "s.toml:1: coordinator: 18 vehicles; a formation holds at most 17 (each vehicle reports its lines of sight "
-            "to at most 16 others)");
+  std::string formation = "[coordinator]\nstrategy = \"converse\"\n";
+  for (int i = 1; i <= 32; ++i) formation += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
+  EXPECT_EQ(error_of(formation), "");  // 32: the bound of GroupTargets.targets and VehicleState.los + 1
+  formation += "[[vehicle]]\nid = 33\n";
+  EXPECT_EQ(error_of(formation),
+            "s.toml:1: coordinator: 33 vehicles; a formation holds at most 32 (each vehicle reports its lines of sight "
+            "to at most 31 others)");
   std::string many;
   for (int i = 1; i <= 257; ++i) many += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
   EXPECT_EQ(error_of(many), "s.toml:1: vehicle: 257 [[vehicle]] tables; a scenario holds at most 256 (one telemetry file each)");
