@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "vehicle/triad.hpp"
@@ -301,6 +302,200 @@ Quaternion as_second_first(const Quaternion& q_x_y, VehicleId x, VehicleId secon
 
 }  // namespace
 
+namespace {
+
+// Dense table of the measured LOS, [observer][target].
+struct LosTable {
+  int n = 0;
+  std::vector<Vec3> u;
+  std::vector<double> half_trace;
+  std::vector<char> have;
+  std::size_t at(int o, int t) const { return static_cast<std::size_t>(o * n + t); }
+};
+
+LosTable los_table(const std::vector<VehicleId>& vehicles, const std::vector<LosObservation>& observations,
+                   const std::function<int(VehicleId)>& index_of) {
+  LosTable t;
+  t.n = static_cast<int>(vehicles.size());
+  const std::size_t nn = static_cast<std::size_t>(t.n * t.n);
+  t.u.assign(nn, Vec3::Zero());
+  t.half_trace.assign(nn, 0.0);
+  t.have.assign(nn, 0);
+  for (const LosObservation& o : observations) {
+    const int io = index_of(o.observer);
+    const int it = index_of(o.target);
+    if (io < 0 || it < 0 || io == it) continue;
+    const std::size_t k = t.at(io, it);
+    if (t.have[k]) continue;
+    Vec3 v = o.u_observer;
+    if (!unit_in_place(v) || !o.covariance_observer.allFinite()) continue;
+    t.u[k] = v;
+    t.half_trace[k] = 0.5 * o.covariance_observer.trace();
+    t.have[k] = 1;
+  }
+  return t;
+}
+
+struct Set {
+  std::array<int, 3> role{};  // indices of chief, d1, d2
+  TripleLos los;
+  TripleSolution solution;
+  bool solved = false;
+};
+
+// Roles and checks of the triple {a < b < c} (indices): the chief plays the chief if it is a member.
+void check_set(const LosTable& t, int a, int b, int c, int chief_index, const RelativeAttitudeOptions& options,
+               double min_sine, Set& set) {
+  if (chief_index == b) {
+    set.role = {b, a, c};
+  } else if (chief_index == c) {
+    set.role = {c, a, b};
+  } else {
+    set.role = {a, b, c};
+  }
+  const int rc = set.role[0], r1 = set.role[1], r2 = set.role[2];
+  const std::size_t links[6] = {t.at(rc, r1), t.at(rc, r2), t.at(r1, rc), t.at(r1, r2), t.at(r2, rc), t.at(r2, r1)};
+  bool complete = true;
+  double sum = 0.0;
+  for (std::size_t k : links) {
+    complete = complete && t.have[k];
+    sum += t.half_trace[k];
+  }
+  if (complete) {
+    set.los = TripleLos{t.u[links[0]], t.u[links[1]], t.u[links[2]], t.u[links[3]], t.u[links[4]], t.u[links[5]], sum};
+    check_triple(set.los, options, min_sine, set.solution);
+  } else {
+    set.solution.status = SetStatus::kMissingLos;
+  }
+}
+
+// The pair (i < j) from its best triple {i, j, set_of(k)}: candidates in order of quality
+// descending, equal quality by ascending k; solved on demand (usually the first one succeeds).
+template <class SetOf>
+PairAttitude solve_pair(const std::vector<VehicleId>& vehicles, const LosTable& t, int i, int j, SetOf&& set_of,
+                        const RelativeAttitudeOptions& options, std::vector<Set*>& candidates) {
+  PairAttitude pair;
+  pair.first = vehicles[static_cast<std::size_t>(i)];
+  pair.second = vehicles[static_cast<std::size_t>(j)];
+  if (!t.have[t.at(i, j)] || !t.have[t.at(j, i)]) {
+    pair.status = PairStatus::kNoLos;
+    return pair;
+  }
+  candidates.clear();
+  for (int k = 0; k < t.n; ++k) {
+    if (k == i || k == j) continue;
+    Set* set = set_of(k);
+    if (set->solution.status == SetStatus::kOk) candidates.push_back(set);
+  }
+  pair.status = PairStatus::kNoValidSet;
+  while (!candidates.empty()) {
+    std::size_t pick = 0;
+    for (std::size_t c = 1; c < candidates.size(); ++c)
+      if (candidates[c]->solution.quality > candidates[pick]->solution.quality) pick = c;
+    Set& set = *candidates[pick];
+    candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(pick));
+    if (!set.solved) {
+      finish_triple(set.los, options, set.solution);
+      set.solved = true;
+    }
+    ++pair.sets_tried;
+    if (set.solution.status != SetStatus::kOk) continue;
+    const VehicleId c = vehicles[static_cast<std::size_t>(set.role[0])];
+    const VehicleId d1 = vehicles[static_cast<std::size_t>(set.role[1])];
+    const VehicleId d2 = vehicles[static_cast<std::size_t>(set.role[2])];
+    const auto involves = [&](VehicleId x, VehicleId y) {
+      return (pair.first == x && pair.second == y) || (pair.first == y && pair.second == x);
+    };
+    if (involves(c, d1)) {
+      pair.q_second_first = as_second_first(set.solution.q_c_d1, c, pair.second);
+    } else if (involves(c, d2)) {
+      pair.q_second_first = as_second_first(set.solution.q_c_d2, c, pair.second);
+    } else {
+      pair.q_second_first = as_second_first(set.solution.q_d2_d1, d2, pair.second);
+    }
+    pair.q_second_first = canonical(pair.q_second_first);
+    pair.vehicle_set = {c, d1, d2};
+    pair.quality = set.solution.quality;
+    pair.status = PairStatus::kOk;
+    pair.valid = true;
+    break;
+  }
+  return pair;
+}
+
+SetReport report_of(const std::vector<VehicleId>& vehicles, const Set& set) {
+  SetReport report;
+  report.vehicles = {vehicles[static_cast<std::size_t>(set.role[0])], vehicles[static_cast<std::size_t>(set.role[1])],
+                     vehicles[static_cast<std::size_t>(set.role[2])]};
+  report.status = set.solution.status;
+  report.quality = set.solution.quality;
+  report.closure_rad = set.solution.closure_rad;
+  report.solved = set.solved;
+  return report;
+}
+
+// Every pair from every triple: C(N,3) checks.
+void all_pairs(const std::vector<VehicleId>& vehicles, const LosTable& t, int chief_index, const RelativeAttitudeOptions& options,
+               RelativeAttitudeResult& result) {
+  const int n = t.n;
+  std::vector<Set> sets;
+  if (n >= 3) sets.reserve(static_cast<std::size_t>(n * (n - 1) * (n - 2) / 6));
+  const double min_sine = std::sin(options.min_interior_angle_rad);
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      for (int c = b + 1; c < n; ++c) check_set(t, a, b, c, chief_index, options, min_sine, sets.emplace_back());
+  result.pairs.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
+  std::vector<Set*> candidates;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const auto set_of = [&](int k) {
+        return &sets[k < i ? triple_rank(n, k, i, j) : (k < j ? triple_rank(n, i, k, j) : triple_rank(n, i, j, k))];
+      };
+      result.pairs.push_back(solve_pair(vehicles, t, i, j, set_of, options, candidates));
+    }
+  }
+  result.sets.reserve(sets.size());
+  for (const Set& set : sets) result.sets.push_back(report_of(vehicles, set));
+}
+
+// The pairs (chief, v) from the triples containing the chief: C(N−1,2) checks, N − 1 pairs.
+void chief_pairs(const std::vector<VehicleId>& vehicles, const LosTable& t, int ci, const RelativeAttitudeOptions& options,
+                 RelativeAttitudeResult& result) {
+  const int n = t.n;
+  if (ci < 0) return;
+  std::vector<Set> sets;
+  if (n >= 3) sets.reserve(static_cast<std::size_t>((n - 1) * (n - 2) / 2));
+  std::vector<int> slot(static_cast<std::size_t>(n * n), -1);  // [x][y], x < y, the triple {ci, x, y}
+  const double min_sine = std::sin(options.min_interior_angle_rad);
+  const auto add = [&](int a, int b, int c) {  // a < b < c, one of them ci; lexicographic order
+    const int x = a == ci ? b : a;
+    const int y = c == ci ? b : c;
+    slot[static_cast<std::size_t>(x * n + y)] = static_cast<int>(sets.size());
+    check_set(t, a, b, c, ci, options, min_sine, sets.emplace_back());
+  };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (a == ci || b == ci) {
+        for (int c = b + 1; c < n; ++c) add(a, b, c);
+      } else if (b < ci) {
+        add(a, b, ci);
+      }
+    }
+  }
+  std::vector<Set*> candidates;
+  for (int v = 0; v < n; ++v) {
+    if (v == ci) continue;
+    const auto set_of = [&](int k) {
+      return &sets[static_cast<std::size_t>(slot[static_cast<std::size_t>(std::min(v, k) * n + std::max(v, k))])];
+    };
+    result.pairs.push_back(solve_pair(vehicles, t, std::min(v, ci), std::max(v, ci), set_of, options, candidates));
+  }
+  result.sets.reserve(sets.size());
+  for (const Set& set : sets) result.sets.push_back(report_of(vehicles, set));
+}
+
+}  // namespace
+
 RelativeAttitudeResult determine_relative_attitudes(const std::vector<VehicleId>& vehicles,
                                                     const std::vector<LosObservation>& observations,
                                                     VehicleId chief, const RelativeAttitudeOptions& options) {
@@ -311,143 +506,15 @@ RelativeAttitudeResult determine_relative_attitudes(const std::vector<VehicleId>
   }
   RelativeAttitudeResult result;
   result.vehicles = vehicles;
-  const int n = static_cast<int>(vehicles.size());
-  auto index_of = [&](VehicleId id) -> int {
+  const std::function<int(VehicleId)> index_of = [&](VehicleId id) -> int {
     const auto it = std::lower_bound(vehicles.begin(), vehicles.end(), id);
     return (it != vehicles.end() && *it == id) ? static_cast<int>(it - vehicles.begin()) : -1;
   };
-
-  // Dense table of the measured LOS, [observer][target].
-  std::vector<Vec3> u(static_cast<std::size_t>(n * n), Vec3::Zero());
-  std::vector<double> half_trace(static_cast<std::size_t>(n * n), 0.0);
-  std::vector<char> have(static_cast<std::size_t>(n * n), 0);
-  for (const LosObservation& o : observations) {
-    const int io = index_of(o.observer);
-    const int it = index_of(o.target);
-    if (io < 0 || it < 0 || io == it) continue;
-    const std::size_t k = static_cast<std::size_t>(io * n + it);
-    if (have[k]) continue;
-    Vec3 v = o.u_observer;
-    if (!unit_in_place(v) || !o.covariance_observer.allFinite()) continue;
-    u[k] = v;
-    half_trace[k] = 0.5 * o.covariance_observer.trace();
-    have[k] = 1;
-  }
-  auto at = [&](int o, int t) { return static_cast<std::size_t>(o * n + t); };
-
-  // Every triple: roles, LOS, checks.
-  struct Set {
-    std::array<int, 3> role{};  // indices of chief, d1, d2
-    TripleLos los;
-    TripleSolution solution;
-    bool solved = false;
-  };
-  std::vector<Set> sets;
-  if (n >= 3) sets.reserve(static_cast<std::size_t>(n * (n - 1) * (n - 2) / 6));
-  const int chief_index = index_of(chief);
-  const double min_sine = std::sin(options.min_interior_angle_rad);
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      for (int c = b + 1; c < n; ++c) {
-        Set& set = sets.emplace_back();
-        if (chief_index == b) {
-          set.role = {b, a, c};
-        } else if (chief_index == c) {
-          set.role = {c, a, b};
-        } else {
-          set.role = {a, b, c};
-        }
-        const int rc = set.role[0], r1 = set.role[1], r2 = set.role[2];
-        const std::size_t links[6] = {at(rc, r1), at(rc, r2), at(r1, rc), at(r1, r2), at(r2, rc), at(r2, r1)};
-        bool complete = true;
-        double sum = 0.0;
-        for (std::size_t k : links) {
-          complete = complete && have[k];
-          sum += half_trace[k];
-        }
-        if (complete) {
-          set.los = TripleLos{u[links[0]], u[links[1]], u[links[2]], u[links[3]], u[links[4]], u[links[5]], sum};
-          check_triple(set.los, options, min_sine, set.solution);
-        } else {
-          set.solution.status = SetStatus::kMissingLos;
-        }
-      }
-    }
-  }
-
-  // Every pair: best triple, solved on demand.
-  result.pairs.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
-  std::vector<int> candidates;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      PairAttitude pair;
-      pair.first = vehicles[static_cast<std::size_t>(i)];
-      pair.second = vehicles[static_cast<std::size_t>(j)];
-      if (!have[at(i, j)] || !have[at(j, i)]) {
-        pair.status = PairStatus::kNoLos;
-        result.pairs.push_back(pair);
-        continue;
-      }
-      candidates.clear();
-      for (int k = 0; k < n; ++k) {
-        if (k == i || k == j) continue;
-        const std::size_t r = k < i ? triple_rank(n, k, i, j) : (k < j ? triple_rank(n, i, k, j) : triple_rank(n, i, j, k));
-        if (sets[r].solution.status == SetStatus::kOk) candidates.push_back(static_cast<int>(r));
-      }
-      pair.status = PairStatus::kNoValidSet;
-      // Candidates in order of quality descending, equal quality by ascending k (selection: usually
-      // the first one succeeds).
-      while (!candidates.empty()) {
-        std::size_t pick = 0;
-        for (std::size_t c = 1; c < candidates.size(); ++c) {
-          if (sets[static_cast<std::size_t>(candidates[c])].solution.quality >
-              sets[static_cast<std::size_t>(candidates[pick])].solution.quality) {
-            pick = c;
-          }
-        }
-        const int r = candidates[pick];
-        candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(pick));
-        Set& set = sets[static_cast<std::size_t>(r)];
-        if (!set.solved) {
-          finish_triple(set.los, options, set.solution);
-          set.solved = true;
-        }
-        ++pair.sets_tried;
-        if (set.solution.status != SetStatus::kOk) continue;
-        const VehicleId c = vehicles[static_cast<std::size_t>(set.role[0])];
-        const VehicleId d1 = vehicles[static_cast<std::size_t>(set.role[1])];
-        const VehicleId d2 = vehicles[static_cast<std::size_t>(set.role[2])];
-        const auto involves = [&](VehicleId x, VehicleId y) {
-          return (pair.first == x && pair.second == y) || (pair.first == y && pair.second == x);
-        };
-        if (involves(c, d1)) {
-          pair.q_second_first = as_second_first(set.solution.q_c_d1, c, pair.second);
-        } else if (involves(c, d2)) {
-          pair.q_second_first = as_second_first(set.solution.q_c_d2, c, pair.second);
-        } else {
-          pair.q_second_first = as_second_first(set.solution.q_d2_d1, d2, pair.second);
-        }
-        pair.q_second_first = canonical(pair.q_second_first);
-        pair.vehicle_set = {c, d1, d2};
-        pair.quality = set.solution.quality;
-        pair.status = PairStatus::kOk;
-        pair.valid = true;
-        break;
-      }
-      result.pairs.push_back(pair);
-    }
-  }
-
-  result.sets.reserve(sets.size());
-  for (const Set& set : sets) {
-    SetReport report;
-    report.vehicles = {vehicles[static_cast<std::size_t>(set.role[0])], vehicles[static_cast<std::size_t>(set.role[1])],
-                       vehicles[static_cast<std::size_t>(set.role[2])]};
-    report.status = set.solution.status;
-    report.quality = set.solution.quality;
-    report.closure_rad = set.solution.closure_rad;
-    report.solved = set.solved;
-    result.sets.push_back(report);
+  const LosTable t = los_table(vehicles, observations, index_of);
+  if (options.pairs == PairSelection::kWithChief) {
+    chief_pairs(vehicles, t, index_of(chief), options, result);
+  } else {
+    all_pairs(vehicles, t, index_of(chief), options, result);
   }
   return result;
 }

@@ -129,6 +129,13 @@ std::optional<LosObservation> los_from_beacon(VehicleId observer, const vehicle:
 // ---------------------------------------------------------------------------------------------
 // Three vehicles.
 
+// Which pairs determine_relative_attitudes solves.
+enum class PairSelection {
+  kAll,        // every pair (the coordinator's telemetry shows them all): C(N,3) triples checked
+  kWithChief,  // only the pairs (chief, v): all the strategies use (q̄_{v,c}, Santos §VII); the
+               // triples containing the chief are checked, C(N−1,2), and N − 1 pairs solved
+};
+
 enum class BranchPolicy {
   kCoplanar,  // θ = β + π, the tangent point selected by the coplanarity of the triangle (default)
   kSeedEq81,  // eq. 79–81 literally: reject when |ρ| > 1 + tolerance, else branch `preferred`
@@ -145,6 +152,7 @@ struct RelativeAttitudeOptions {
   // σ_closure² = Σ over the six LOS of tr(Ω)/2 (first-order variance of the sum of the angles).
   double closure_sigmas = 6.0;
   double closure_floor_rad = 1e-9;  // round-off allowance for noise-free data
+  PairSelection pairs = PairSelection::kAll;
 };
 
 enum class SetStatus {
@@ -214,8 +222,8 @@ struct SetReport {
 
 struct RelativeAttitudeResult {
   std::vector<VehicleId> vehicles;  // ascending
-  std::vector<PairAttitude> pairs;  // (first, second) lexicographic, first < second
-  std::vector<SetReport> sets;      // every triple, lexicographic in sorted ids
+  std::vector<PairAttitude> pairs;  // (first, second) lexicographic, first < second; kWithChief: those with the chief
+  std::vector<SetReport> sets;      // every triple checked (kAll: every triple), lexicographic in sorted ids
 
   // q̄_ij (attitude of i relative to j) when the pair is valid.
   std::optional<Quaternion> relative(VehicleId i, VehicleId j) const;
@@ -224,7 +232,8 @@ struct RelativeAttitudeResult {
 
 // `vehicles` ascending and unique (std::invalid_argument otherwise); observations whose observer
 // or target is not in `vehicles`, or that are not finite, are ignored; of two observations of the
-// same ordered pair the first is used. `chief` need not be in `vehicles`.
+// same ordered pair the first is used. `chief` need not be in `vehicles` (kWithChief: then no pair).
+// A pair's result is the same bits under kAll and kWithChief (the same triples, checks and order).
 RelativeAttitudeResult determine_relative_attitudes(const std::vector<VehicleId>& vehicles,
                                                     const std::vector<LosObservation>& observations,
                                                     VehicleId chief,

@@ -146,6 +146,16 @@ std::vector<PairName> formation_pairs(const std::vector<VehicleId>& ids_in) {
   return out;
 }
 
+std::vector<PairName> coordinator_pairs(const Scenario& sc) {
+  std::vector<PairName> pairs = formation_pairs(sc.vehicle_ids());
+  if (sc.coordinator && sc.coordinator->config.relative.pairs == coordinator::PairSelection::kWithChief) {
+    const VehicleId chief = sc.coordinator->config.chief;
+    pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [&](const PairName& p) { return p.first != chief && p.second != chief; }),
+                pairs.end());
+  }
+  return pairs;
+}
+
 // ---------------------------------------------------------------------------------------------
 // VehicleNode
 
@@ -682,7 +692,7 @@ struct CoordinatorNode::Impl {
   Impl(const Scenario& sc)
       : ts(sc.step_s),
         ids(sc.vehicle_ids()),
-        pairs(formation_pairs(ids)),
+        pairs(coordinator_pairs(sc)),
         gc(sc.coordinator->config, ids),
         strategy(coordinator::to_string(sc.coordinator->config.strategy)),
         columns(CoordinatorNode::telemetry_columns(sc)),
@@ -692,7 +702,7 @@ struct CoordinatorNode::Impl {
 std::vector<std::string> CoordinatorNode::telemetry_columns(const Scenario& sc) {
   std::vector<std::string> c = {"t_s",     "tick",           "strategy",      "phase",          "chief",
                                 "active_count", "decision_count", "decision_mask", "ignored_reports"};
-  for (const PairName& p : formation_pairs(sc.vehicle_ids())) {
+  for (const PairName& p : coordinator_pairs(sc)) {
     c.push_back("rel_" + p.name + "_valid");
     for (int i = 1; i <= 4; ++i) c.push_back("rel_" + p.name + "_q" + std::to_string(i));
   }
@@ -781,9 +791,14 @@ CoordinatorTickOutput CoordinatorNode::tick(std::int64_t k, const CoordinatorTic
     for (const PairName& p : m.pairs) {
       const VehicleId lo = std::min(p.first, p.second);
       const VehicleId hi = std::max(p.first, p.second);
-      const RelativeAttitudeValue* found = nullptr;
-      for (const auto& r : out.relative)
-        if (r.first_id == lo && r.second_id == hi) found = &r;
+      // out.relative is in (first, second) order, first < second, each pair once: a binary search
+      // (a linear scan per column made this loop O(pairs²), 250 000 steps a tick at 32 vehicles).
+      const auto it = std::lower_bound(out.relative.begin(), out.relative.end(), std::make_pair(lo, hi),
+                                       [](const RelativeAttitudeValue& r, const std::pair<VehicleId, VehicleId>& key) {
+                                         return std::make_pair(r.first_id, r.second_id) < key;
+                                       });
+      const RelativeAttitudeValue* found =
+          (it != out.relative.end() && it->first_id == lo && it->second_id == hi) ? &*it : nullptr;
       if (found && found->valid) {
         // The model gives q̄_{hi,lo}; the name asks for q̄_{first,second}.
         Quaternion q = quat(found->q_second_first);
@@ -795,10 +810,10 @@ CoordinatorTickOutput CoordinatorNode::tick(std::int64_t k, const CoordinatorTic
         for (int i = 0; i < 4; ++i) row.push_back(kNaN);
       }
     }
-    for (VehicleId v : m.ids) {
-      const VehicleCommandValue* c = nullptr;
-      for (const auto& cmd : out.commands)
-        if (cmd.vehicle_id == v) c = &cmd;
+    for (VehicleId v : m.ids) {  // the scenario's order; out.commands: one per active vehicle, ascending id
+      const auto it = std::lower_bound(out.commands.begin(), out.commands.end(), v,
+                                       [](const VehicleCommandValue& cmd, VehicleId id) { return cmd.vehicle_id < id; });
+      const VehicleCommandValue* c = (it != out.commands.end() && it->vehicle_id == v) ? &*it : nullptr;
       if (!c) {
         row.push_back(0.0);
         row.insert(row.end(), 3 + 4 + 1 + 4 + 4, kNaN);

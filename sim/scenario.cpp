@@ -583,6 +583,10 @@ CoordinatorSpec read_coordinator(const TableReader& c, const Scenario& sc) {
   g.relative.branch_policy = c.choice("branch_policy", {"coplanar", "seed-eq81"}, "coplanar") == "seed-eq81"
                                  ? coordinator::BranchPolicy::kSeedEq81
                                  : coordinator::BranchPolicy::kCoplanar;
+  // "chief": only the pairs the strategies use (every vehicle with the chief, Santos §VII), N − 1
+  // instead of N(N−1)/2; coordinator.csv then has the rel_ columns of those pairs only.
+  g.relative.pairs = c.choice("relative_pairs", {"all", "chief"}, "all") == "chief" ? coordinator::PairSelection::kWithChief
+                                                                                   : coordinator::PairSelection::kAll;
   c.reject_unknown_keys();
   try {
     coordinator::GroupCoordinator trial(g, sc.vehicle_ids());

@@ -152,7 +152,8 @@ CsvTable formation_table(const Scenario& sc, const std::vector<CsvTable>& v, con
 
   std::vector<std::string> cols = {"t_s", "tick"};
   for (const PairName& p : pairs) cols.push_back("angle_" + p.name + "_deg");
-  for (const PairName& p : pairs) cols.push_back("relerr_" + p.name + "_deg");
+  const std::vector<PairName> rel_pairs = coordinator_pairs(sc);  // those with rel_ columns
+  for (const PairName& p : rel_pairs) cols.push_back("relerr_" + p.name + "_deg");
   cols.emplace_back("max_pairwise_angle_deg");
   for (VehicleId id : ids) cols.push_back("target_error_" + std::to_string(id) + "_deg");
   CsvTable out;
@@ -172,7 +173,7 @@ CsvTable formation_table(const Scenario& sc, const std::vector<CsvTable>& v, con
       for (std::size_t k = i + 1; k < ids.size(); ++k) max_angle = std::max(max_angle, vehicle::angle_between(q[i], q[k]));
     for (const PairName& p : pairs)
       row.push_back(vehicle::angle_between(q[index_of(p.first)], q[index_of(p.second)]) * kRadToDeg);
-    for (const PairName& p : pairs) {
+    for (const PairName& p : rel_pairs) {
       const double valid = c.rows[r][c.index("rel_" + p.name + "_valid")];
       if (valid != 1.0) {
         row.push_back(kNaN);
@@ -255,7 +256,7 @@ nlohmann::json summarize(const std::string& out_dir, const Scenario& sc, const R
     const std::size_t w = window_begin(time, sc.steady_state_start_s);
     nlohmann::json form;
     nlohmann::json rel = nlohmann::json::object();
-    for (const PairName& p : formation_pairs(sc.vehicle_ids())) {
+    for (const PairName& p : coordinator_pairs(sc)) {
       const std::vector<double> e = f.column("relerr_" + p.name + "_deg");
       double sum = 0.0;
       std::size_t n = 0;

@@ -70,7 +70,7 @@ void BM_ThreeVehicleDetermination(benchmark::State& state) {
 }
 BENCHMARK(BM_ThreeVehicleDetermination);
 
-void BM_DetermineRelativeAttitudes(benchmark::State& state) {
+void BM_DetermineRelativeAttitudes(benchmark::State& state, formsim::coordinator::PairSelection pairs) {
   const Formation f = formation(static_cast<std::size_t>(state.range(0)));
   std::vector<formsim::coordinator::LosObservation> obs;
   for (std::size_t o = 0; o < f.ids.size(); ++o) {
@@ -80,18 +80,26 @@ void BM_DetermineRelativeAttitudes(benchmark::State& state) {
       obs.push_back({f.ids[o], f.ids[t], u, 1e-10 * (Mat3::Identity() - u * u.transpose())});
     }
   }
+  formsim::coordinator::RelativeAttitudeOptions options;
+  options.pairs = pairs;
   for (auto _ : state) {
-    auto r = formsim::coordinator::determine_relative_attitudes(f.ids, obs, 1);
+    auto r = formsim::coordinator::determine_relative_attitudes(f.ids, obs, 1, options);
     benchmark::DoNotOptimize(r);
   }
 }
-BENCHMARK(BM_DetermineRelativeAttitudes)->Arg(3)->Arg(6)->Arg(12);
+// Every pair (C(N,3) triples) and only the pairs with the chief (relative_pairs = "chief": C(N−1,2)).
+BENCHMARK_CAPTURE(BM_DetermineRelativeAttitudes, all, formsim::coordinator::PairSelection::kAll)
+    ->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(32);
+BENCHMARK_CAPTURE(BM_DetermineRelativeAttitudes, chief, formsim::coordinator::PairSelection::kWithChief)
+    ->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(32);
 
 // One coordinator tick with every vehicle reporting (attitude, rate, three wheels, LOS to all others).
-void BM_CoordinatorTick(benchmark::State& state, formsim::coordinator::Strategy strategy) {
+void BM_CoordinatorTick(benchmark::State& state, formsim::coordinator::Strategy strategy,
+                        formsim::coordinator::PairSelection pairs = formsim::coordinator::PairSelection::kAll) {
   const Formation f = formation(static_cast<std::size_t>(state.range(0)));
   formsim::coordinator::CoordinatorConfig config;
   config.strategy = strategy;
+  config.relative.pairs = pairs;
   config.chief = 1;
   formsim::coordinator::GroupCoordinator gc(config, f.ids);
   formsim::coordinator::TickInput in;
@@ -114,7 +122,10 @@ void BM_CoordinatorTick(benchmark::State& state, formsim::coordinator::Strategy 
     benchmark::DoNotOptimize(out);
   }
 }
-BENCHMARK_CAPTURE(BM_CoordinatorTick, converse, formsim::coordinator::Strategy::kConverse)->Arg(3)->Arg(6)->Arg(12);
-BENCHMARK_CAPTURE(BM_CoordinatorTick, leader, formsim::coordinator::Strategy::kLeaderFollowing)->Arg(3)->Arg(6)->Arg(12);
+BENCHMARK_CAPTURE(BM_CoordinatorTick, converse, formsim::coordinator::Strategy::kConverse)->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(32);
+BENCHMARK_CAPTURE(BM_CoordinatorTick, leader, formsim::coordinator::Strategy::kLeaderFollowing)->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(32);
+BENCHMARK_CAPTURE(BM_CoordinatorTick, converse_chief_pairs, formsim::coordinator::Strategy::kConverse,
+                  formsim::coordinator::PairSelection::kWithChief)
+    ->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(32);
 
 }  // namespace

@@ -387,5 +387,48 @@ TEST(RelativeAttitude, SameInputSameBits) {
   }
 }
 
+TEST(RelativeAttitude, ChiefPairsAreTheBitsOfTheAllPairsResult) {
+  // relative_pairs = "chief" solves only the pairs (chief, v), from the triples containing the chief.
+  // The rule (best triple, ties by ascending k, fallbacks) is the same, so each of those pairs must
+  // be the all-pairs result bit for bit: with noise, an inconsistent LOS, missing LOS, any chief.
+  Rng rng(91);
+  for (int trial = 0; trial < 12; ++trial) {
+    const std::size_t n = 3 + static_cast<std::size_t>(trial) % 8;  // 3..10 vehicles
+    const Formation f = test::random_formation(n, rng);
+    Rng noise(92 + static_cast<std::uint64_t>(trial));
+    auto obs = f.observations(1e-4, &noise);
+    if (trial % 3 == 1) obs.erase(obs.begin() + static_cast<std::ptrdiff_t>(obs.size() / 2));  // one LOS missing
+    if (trial % 3 == 2) obs[1].u_observer = vehicle::attitude_matrix(vehicle::from_axis_angle(Vec3::UnitZ(), 0.05)) * obs[1].u_observer;
+    const VehicleId chief = f.ids[static_cast<std::size_t>(trial) % n];
+    RelativeAttitudeOptions only_chief;
+    only_chief.pairs = PairSelection::kWithChief;
+    const RelativeAttitudeResult all = determine_relative_attitudes(f.ids, obs, chief);
+    const RelativeAttitudeResult mine = determine_relative_attitudes(f.ids, obs, chief, only_chief);
+    ASSERT_EQ(mine.pairs.size(), n - 1);
+    ASSERT_EQ(mine.sets.size(), (n - 1) * (n - 2) / 2);  // the triples containing the chief
+    for (std::size_t k = 0; k < mine.pairs.size(); ++k) {
+      const PairAttitude& p = mine.pairs[k];
+      EXPECT_TRUE(p.first == chief || p.second == chief);
+      if (k > 0) {
+        EXPECT_LT(std::make_pair(mine.pairs[k - 1].first, mine.pairs[k - 1].second), std::make_pair(p.first, p.second));
+      }
+      const PairAttitude* q = all.pair(p.first, p.second);
+      ASSERT_NE(q, nullptr);
+      EXPECT_EQ(p.status, q->status) << "trial " << trial << " pair " << p.first << "," << p.second;
+      EXPECT_EQ(p.valid, q->valid);
+      EXPECT_EQ(p.vehicle_set, q->vehicle_set);
+      EXPECT_EQ(p.sets_tried, q->sets_tried);
+      EXPECT_EQ(std::memcmp(p.q_second_first.coeffs().data(), q->q_second_first.coeffs().data(), 4 * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(&p.quality, &q->quality, sizeof(double)), 0);
+    }
+    for (const SetReport& r : mine.sets) EXPECT_EQ(r.vehicles[0], chief);  // the chief plays the chief
+  }
+  // A chief that is not among the vehicles: no pair.
+  const Formation f = test::random_formation(4, rng);
+  RelativeAttitudeOptions only_chief;
+  only_chief.pairs = PairSelection::kWithChief;
+  EXPECT_TRUE(determine_relative_attitudes(f.ids, f.observations(0.0, nullptr), 99, only_chief).pairs.empty());
+}
+
 }  // namespace
 }  // namespace formsim::coordinator

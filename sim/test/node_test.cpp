@@ -96,6 +96,57 @@ TEST(Node, SameScenarioAndSeedGiveIdenticalTelemetry) {
   EXPECT_NE(telemetry_sha256(a, sc), telemetry_sha256(c, other));
 }
 
+TEST(Node, ChiefPairsOnlyChangeTheCoordinatorsPairColumns) {
+  // relative_pairs = "chief" determines only the pairs the strategy uses (each vehicle with the
+  // chief). Four vehicles: the vehicles' telemetry is the same bytes as with every pair determined,
+  // and coordinator.csv keeps exactly the chief's pair columns, with the same values.
+  std::string four = std::string(kFormation) + R"(
+[[vehicle]]
+id = 4
+q_body_eci = [-0.6480, -0.5437, -0.4473, 0.2905]
+formation_offset_m = [-60, 40, 70]
+[vehicle.sensors]
+sun = { enabled = false }
+horizon = { enabled = false }
+star_tracker = { enabled = false }
+gps = { enabled = false }
+[vehicle.estimator]
+attitude = "relative"
+[vehicle.controller]
+kind = "mlqr"
+actuator = "thrusters"
+)";
+  const Scenario all = parse_scenario(four, "four.toml");
+  std::string chief_text = four;
+  const std::string strategy = "strategy = \"converse\"";
+  chief_text.replace(chief_text.find(strategy), strategy.size(), strategy + "\nrelative_pairs = \"chief\"");
+  const Scenario chief = parse_scenario(chief_text, "four.toml");
+  ASSERT_EQ(chief.coordinator->config.relative.pairs, coordinator::PairSelection::kWithChief);
+  const std::string a = fresh_dir("pairs-all");
+  const std::string c = fresh_dir("pairs-chief");
+  run_inprocess(all, a);
+  run_inprocess(chief, c);
+  for (VehicleId id : {1u, 2u, 3u, 4u})
+    EXPECT_EQ(file_bytes(vehicle_telemetry_path(a, id)), file_bytes(vehicle_telemetry_path(c, id))) << "vehicle " << id;
+  const CsvTable ta = read_csv(coordinator_telemetry_path(a));
+  const CsvTable tc = read_csv(coordinator_telemetry_path(c));
+  EXPECT_EQ(ta.columns.size() - tc.columns.size(), 3u * 5u);  // pairs 3-2, 4-2, 4-3: 5 columns each
+  ASSERT_EQ(ta.rows.size(), tc.rows.size());
+  int pair_columns = 0;
+  for (const std::string& name : tc.columns) {
+    if (name.rfind("rel_", 0) == 0) {
+      ++pair_columns;
+      EXPECT_NE(name.find("1"), std::string::npos) << name;  // a pair of chief 1
+    }
+    const std::size_t ia = ta.index(name), ic = tc.index(name);
+    for (std::size_t r = 0; r < ta.rows.size(); ++r) {
+      const double x = ta.rows[r][ia], y = tc.rows[r][ic];
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << name << " row " << r;
+    }
+  }
+  EXPECT_EQ(pair_columns, 3 * 5);
+}
+
 TEST(Node, TickOrderWithinATickDoesNotMatter) {
   // Drive the nodes by hand with the vehicles of each tick in DESCENDING id: Jacobi ordering means
   // no vehicle sees another's output of the same tick, so the files equal the runner's bit for bit.
