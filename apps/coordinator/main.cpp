@@ -414,6 +414,7 @@ class CoordinatorProcess {
     const std::int64_t ticks = sc_.ticks();
     const std::int64_t every = c_.progress_every > 0 ? c_.progress_every : std::max<std::int64_t>(1, ticks / 100);
     loop_start_ = Clock::now();
+    counters_.start();
     sim::CoordinatorTickInput in;
     for (std::int64_t k = first; k < ticks; ++k) {
       collect(k);
@@ -448,6 +449,7 @@ class CoordinatorProcess {
       }
     }
     loop_wall_s_ = Seconds(Clock::now() - loop_start_).count();
+    counters_.stop();
   }
 
   struct Received {
@@ -657,6 +659,7 @@ class CoordinatorProcess {
     j["run_id"] = run_id_.str();
     j["ticks"] = ticks_done_;
     j["loop_wall_s"] = loop_wall_s_;  // from took_over_at_tick on, if this process took the run over
+    j["loop_counters"] = counters_.json();  // CPU and context switches of the loop
     j["took_over_at_tick"] = took_over_at_;
     j["ticks_per_s"] = loop_wall_s_ > 0 ? static_cast<double>(live_ticks()) / loop_wall_s_ : 0.0;
     j["wait_for_states_mean_s"] = ticks_done_ > 0 ? wait_total_s_ / static_cast<double>(ticks_done_) : 0.0;
@@ -732,6 +735,7 @@ class CoordinatorProcess {
   std::int64_t ticks_done_ = 0;
   std::int64_t took_over_at_ = -1;  // the first tick this process ran after taking the run over
   double loop_wall_s_ = 0.0;
+  formsim::process::LoopCounters counters_;
   double wait_total_s_ = 0.0;
   double wait_max_s_ = 0.0;
   std::uint64_t from_lost_ = 0;

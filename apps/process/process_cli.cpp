@@ -1,5 +1,6 @@
 #include "apps/process/process_cli.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -143,6 +144,28 @@ nlohmann::json reader_stats_json(const messaging::ReaderStats& s) {
     rejected[std::string(messaging::to_string(static_cast<messaging::RejectReason>(r)))] = s.rejected[r];
   }
   return {{"accepted", s.accepted}, {"rejected", rejected}, {"rejected_total", s.rejected_total()}};
+}
+
+LoopCounters::Sample LoopCounters::now() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto sec = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return Sample{sec(u.ru_utime), sec(u.ru_stime), u.ru_nvcsw, u.ru_nivcsw};
+}
+
+void LoopCounters::start() { start_ = now(); }
+
+void LoopCounters::stop() {
+  const Sample e = now();
+  total_ = Sample{e.user_s - start_.user_s, e.system_s - start_.system_s, e.voluntary - start_.voluntary,
+                  e.nonvoluntary - start_.nonvoluntary};
+}
+
+nlohmann::json LoopCounters::json() const {
+  return {{"user_s", total_.user_s},
+          {"system_s", total_.system_s},
+          {"voluntary_ctxt_switches", total_.voluntary},
+          {"nonvoluntary_ctxt_switches", total_.nonvoluntary}};
 }
 
 }  // namespace formsim::process

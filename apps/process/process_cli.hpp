@@ -92,4 +92,24 @@ void write_stats_file(const std::string& out_dir, const std::string& name, const
 // Accepted and rejected samples of a reader, rejections by reason (OUT/stats/*.json).
 nlohmann::json reader_stats_json(const messaging::ReaderStats& s);
 
+// CPU time and context switches of this process (every thread: getrusage(RUSAGE_SELF), the sums of
+// /proc/<pid>/task/*/stat utime+stime and of /proc/<pid>/task/*/status voluntary/nonvoluntary
+// switches) between start() and stop(): the lockstep loop's own cost, start-up and shut-down
+// excluded (docs/LOCKSTEP.md, bench/formation/bench-formation.sh).
+class LoopCounters {
+ public:
+  void start();
+  void stop();
+  // {"user_s", "system_s", "voluntary_ctxt_switches", "nonvoluntary_ctxt_switches"}; zeros before stop().
+  nlohmann::json json() const;
+
+ private:
+  struct Sample {
+    double user_s = 0, system_s = 0;
+    long voluntary = 0, nonvoluntary = 0;
+  };
+  static Sample now();
+  Sample start_{}, total_{};
+};
+
 }  // namespace formsim::process

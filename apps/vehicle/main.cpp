@@ -271,6 +271,7 @@ class VehicleProcess {
     m::VehicleState s;
     const std::int64_t first = resume_journal(s);
     const auto loop_start = Clock::now();
+    counters_.start();
     sim::VehicleTickInput in;
     for (std::int64_t k = first; k <= rc.end_tick; ++k) {
       const m::GroupTargets& g = wait_targets(k - 1);
@@ -307,6 +308,7 @@ class VehicleProcess {
       ticks_ = k - rc.start_tick + 1;
     }
     loop_wall_s_ = Seconds(Clock::now() - loop_start).count();
+    counters_.stop();
   }
 
   // Publishes the state the coordinator waits for first and returns the first live tick: after a
@@ -441,6 +443,7 @@ class VehicleProcess {
     j["domain"] = c_.domain;
     j["ticks"] = ticks_;
     j["loop_wall_s"] = loop_wall_s_;
+    j["loop_counters"] = counters_.json();  // CPU and context switches of the loop
     j["wait_for_targets_mean_s"] = ticks_ > 0 ? wait_total_s_ / static_cast<double>(ticks_) : 0.0;
     j["wait_for_targets_max_s"] = wait_max_s_;
     j["heartbeat_max_gap_s"] = heartbeat_->max_gap_s();
@@ -484,6 +487,7 @@ class VehicleProcess {
   Clock::time_point last_housekeeping_{};
   std::int64_t ticks_ = 0;
   double loop_wall_s_ = 0.0;
+  formsim::process::LoopCounters counters_;
   double wait_total_s_ = 0.0;
   double wait_max_s_ = 0.0;
 };
