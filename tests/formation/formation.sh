@@ -91,6 +91,21 @@ case "$case_name" in
     $check converged "$work/dist" "${args[@]:2}" || exit 1
     ;;
 
+  scale)
+    # A large formation (bench/formation/formation-<N>.toml) runs over DDS to completion with the
+    # in-process hash: the LOS to every other vehicle in each state, every target in one sample.
+    # Loss timeout 10 s (default 2): 33 processes on two cores; under ctest with other builds beside
+    # it (load average 30-50) live Cyclone vehicles of the mixed run were silent for 2.2-2.8 s and
+    # declared lost (false alarms change the telemetry); in a run that passed the longest was 0.08 s.
+    file=$source/${args[0]} dds=${args[1]}
+    timeout 120 "$formsim" run "$file" --inprocess --out "$work/inproc" --no-plots >"$work/inproc.out" 2>"$work/inproc.err" ||
+      die "in-process run of ${args[0]} failed"
+    timeout 240 "$formsim" run "$file" --out "$work/dist" --no-plots --domain "$domain" --startup-timeout 60 --loss-timeout 10 --dds "$dds" \
+      >"$work/dist.out" 2>"$work/dist.err" || die "distributed run of ${args[0]} ($dds) failed: $(tail -n 3 "$work/dist.err")"
+    $check same-hash "$work/inproc" "$work/dist" || exit 1
+    $check processes "$work/dist" || exit 1
+    ;;
+
   relative)
     inprocess inproc relative-attitude
     distributed dist relative-attitude --dds mixed
