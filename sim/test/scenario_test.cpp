@@ -215,6 +215,8 @@ TEST(Scenario, VehicleIdsAndCountsAreBounded) {
   std::string formation = "[coordinator]\nstrategy = \"converse\"\n";
   for (int i = 1; i <= 32; ++i) formation += "[[vehicle]]\nid = " + std::to_string(i) + "\n";
   EXPECT_EQ(error_of(formation), "");  // 32: the bound of GroupTargets.targets and VehicleState.los + 1
+  EXPECT_EQ(error_of("[coordinator]\nrelative_pairs = \"some\"\n[[vehicle]]\nid = 1\n"),
+            "s.toml:2: coordinator.relative_pairs: \"some\" is not one of \"all\", \"chief\"");
   formation += "[[vehicle]]\nid = 33\n";
   EXPECT_EQ(error_of(formation),
             "s.toml:1: coordinator: 33 vehicles; a formation holds at most 32 (each vehicle reports its lines of sight "
