@@ -1,26 +1,31 @@
 #!/usr/bin/env bash
 # Lockstep benchmark: ticks per second of a formation run over DDS (formsim run, one process per
-# vehicle plus the coordinator) for 3 vehicles under every vendor setting and for 3, 6 and 12
-# vehicles on Cyclone DDS, next to the DDS round trip measured in the same invocation (Cyclone's
-# ddsperf ping/pong, listener mode, and the messaging layer's own ping/pong when built), with the
-# peak RSS of every process. Prints a table; writes OUT/bench-formation.json.
+# vehicle plus the coordinator) for N = 3 under every vendor setting, N = 3, 6, 12, 24 and 32 on
+# Cyclone DDS and N = 12, 32 on Fast DDS and mixed, next to the DDS round trip and the in-process rate
+# measured in the same invocation (Cyclone's ddsperf ping/pong, listener mode, and the messaging
+# layer's own ping/pong when built). Per process: CPU µs and context switches per tick of the
+# lockstep loop (stats/<participant>.json loop_counters: getrusage of every thread from the first
+# tick to the last, start-up excluded) and peak RSS. Prints a table; writes OUT/bench-formation.json
+# (bench/formation/plot-tick-cost.py plots it).
 #
 #   bench/formation/bench-formation.sh [--build-dir build] [--repeat 3] [--ddsperf-seconds 5] [--out DIR]
+#                                       [--sizes "3 6 12 24 32"]
 #
-# Uses DDS domains 150-179 (one per run, so at most 30 runs: --repeat <= 3). Each row is the median
-# of --repeat runs. Figures depend on machine load
-# (the load average is printed): on 2 vCPUs, four to thirteen processes share two cores.
+# Uses DDS domains 150-199 (one per run: --repeat <= 3). Each row is the median of --repeat runs.
+# Figures depend on machine load (the load average is printed before and after): on 2 vCPUs, four
+# to thirty-three processes share two cores.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
-build=build repeat=3 ddsperf_s=5 out=""
+build=build repeat=3 ddsperf_s=5 out="" sizes="3 6 12 24 32"
 while (($#)); do
   case "$1" in
     --build-dir) build=$2; shift 2 ;;
     --repeat) repeat=$2; shift 2 ;;
     --ddsperf-seconds) ddsperf_s=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    --sizes) sizes=$2; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "bench-formation: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -37,7 +42,21 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT
 domain=150
-((repeat >= 1 && repeat <= 3)) || { echo "bench-formation: --repeat must be 1..3 (domains 150-179)" >&2; exit 2; }
+((repeat >= 1 && repeat <= 3)) || { echo "bench-formation: --repeat must be 1..3 (domains 150-199)" >&2; exit 2; }
+next_domain() {
+  ((domain < 200)) || { echo "bench-formation: out of DDS domains (150-199): use a smaller --repeat" >&2; exit 2; }
+}
+# The scenario of N vehicles.
+scenario_of() {
+  case "$1" in
+    3) echo scenarios/formation-converse.toml ;;
+    6) echo scenarios/formation-six.toml ;;
+    12) echo bench/formation/formation-twelve.toml ;;
+    24) echo bench/formation/formation-twentyfour.toml ;;
+    32) echo bench/formation/formation-thirtytwo.toml ;;
+    *) echo "bench-formation: no scenario of $1 vehicles (3, 6, 12, 24, 32)" >&2; exit 2 ;;
+  esac
+}
 
 # ddsperf ping/pong, listener mode (the way the layer is notified): prints the median round trip [us].
 ddsperf_rtt() {
@@ -70,77 +89,80 @@ layer_rtt() {
 run_row() {
   local scenario=$1 dds=$2 results=()
   for ((i = 0; i < repeat; i++)); do
+    next_domain
     local dir="$work/run-$domain"
-    "$formsim" run "$scenario" --dds "$dds" --domain "$domain" --out "$dir" --no-plots -q >/dev/null 2>"$dir.err" ||
-      { echo "bench-formation: $scenario over $dds failed: $(tail -n 2 "$dir.err")" >&2; exit 1; }
+    # Loss timeout 10 s: a false loss (a live process starved for 2 s on a loaded machine) would
+    # change the run; every row's hash is compared with the in-process one.
+    if ! "$formsim" run "$scenario" --dds "$dds" --domain "$domain" --out "$dir" --no-plots -q --loss-timeout 10 >/dev/null 2>"$dir.err"; then
+      # A failed run is a row of its own (the others still count); its reason is in the table.
+      local why
+      why=$(grep -m1 "failure:" "$dir.err" || tail -n 1 "$dir.err")
+      echo "bench-formation: $scenario over $dds failed: $why" >&2
+      python3 -c 'import json, sys; print(json.dumps({"scenario": sys.argv[1], "dds": sys.argv[2], "failed": sys.argv[3]}))' \
+        "$scenario" "$dds" "$why"
+      domain=$((domain + 1))
+      return 0
+    fi
     domain=$((domain + 1))
     results+=("$dir/summary.json")
   done
   python3 - "$dds" "${results[@]}" <<'EOF'
-import json, statistics, sys
+import json, sys
 dds, files = sys.argv[1], sys.argv[2:]
-runs = [json.load(open(f)) for f in files]
-runs.sort(key=lambda s: s["ticks_per_s"])
-s = runs[len(runs) // 2]  # the median run
+import os
+pairs = sorted(((json.load(open(f)), os.path.dirname(f)) for f in files), key=lambda x: x[0]["ticks_per_s"])
+runs = [r for r, _ in pairs]
+s, run_dir = pairs[len(pairs) // 2]  # the median run
 procs = s["distributed"]["processes"]
 veh = [p["peak_rss_mib"] for p in procs if p["name"] != "coordinator"]
 co = [p["peak_rss_mib"] for p in procs if p["name"] == "coordinator"][0]
-cpu = lambda p: 1e6 * (p["cpu_user_s"] + p["cpu_system_s"]) / s["steps"]  # whole process life, start-up included
-cpu_co = [cpu(p) for p in procs if p["name"] == "coordinator"][0]
-cpu_veh = sum(cpu(p) for p in procs if p["name"] != "coordinator") / len(veh)
+# The loop counters of every process of the median run (stats/<participant>.json).
+def loop(name):
+    st = json.load(open(os.path.join(run_dir, "stats", name + ".json")))
+    c, ticks = st["loop_counters"], max(1, st["ticks"])
+    return {"cpu_us": 1e6 * (c["user_s"] + c["system_s"]) / ticks, "system_us": 1e6 * c["system_s"] / ticks,
+            "vcsw": c["voluntary_ctxt_switches"] / ticks, "ivcsw": c["nonvoluntary_ctxt_switches"] / ticks}
+co_loop = loop("coordinator")
+veh_loops = [loop(p["name"]) for p in procs if p["name"] != "coordinator"]
+mean = lambda key: sum(v[key] for v in veh_loops) / len(veh_loops)
 print(json.dumps({"scenario": s["scenario"], "vehicles": len(veh), "dds": dds, "ticks": s["steps"],
                   "ticks_per_s": s["ticks_per_s"], "all_ticks_per_s": [r["ticks_per_s"] for r in runs],
                   "realtime_factor": s["realtime_factor"], "rss_coordinator_mib": co, "rss_vehicle_max_mib": max(veh),
-                  "rss_vehicle_min_mib": min(veh), "cpu_us_per_tick_coordinator": cpu_co,
-                  "cpu_us_per_tick_vehicle_mean": cpu_veh, "telemetry_sha256": s["telemetry_sha256"]}))
+                  "rss_vehicle_min_mib": min(veh), "cpu_us_per_tick_coordinator": co_loop["cpu_us"],
+                  "system_us_per_tick_coordinator": co_loop["system_us"],
+                  "cpu_us_per_tick_vehicle_mean": mean("cpu_us"), "system_us_per_tick_vehicle_mean": mean("system_us"),
+                  "cpu_us_per_tick_all": co_loop["cpu_us"] + sum(v["cpu_us"] for v in veh_loops),
+                  "ctxt_per_tick_coordinator": co_loop["vcsw"] + co_loop["ivcsw"],
+                  "nonvoluntary_ctxt_per_tick_coordinator": co_loop["ivcsw"],
+                  "ctxt_per_tick_vehicle_mean": mean("vcsw") + mean("ivcsw"),
+                  "nonvoluntary_ctxt_per_tick_vehicle_mean": mean("ivcsw"),
+                  "telemetry_sha256": s["telemetry_sha256"]}))
 EOF
 }
 
 inprocess_rate() {
   local dir="$work/inproc-$1"
   "$formsim" run "$2" --inprocess --out "$dir" --no-plots >/dev/null
-  python3 -c "import json; print(round(json.load(open('$dir/summary.json'))['ticks_per_s']))"
+  python3 -c "import json; s = json.load(open('$dir/summary.json')); print(f\"{round(s['ticks_per_s'])}={s['telemetry_sha256']}\")"
 }
 
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "formsim lockstep benchmark, $repeat runs per row (median), loopback, $(nproc) CPUs; load average: $load"
 rtt_before=$(ddsperf_rtt)
+domain=$((domain + 1))
 layer=$(layer_rtt)
-rows=()
-for dds in cyclonedds fastdds mixed; do rows+=("$(run_row scenarios/formation-converse.toml "$dds")"); done
-rows+=("$(run_row scenarios/formation-six.toml cyclonedds)")
-rows+=("$(run_row bench/formation/formation-twelve.toml cyclonedds)")
-rows+=("$(run_row scenarios/formation-six.toml fastdds)")
-rows+=("$(run_row bench/formation/formation-twelve.toml fastdds)")
+domain=$((domain + 1))
+rows="$out/rows.jsonl"
+: >"$rows"
+# Rows: every N on Cyclone; N = 3, 12 and 32 on Fast DDS and mixed too. Not in $( ): the domain count must carry on.
+for n in $sizes; do
+  scenario=$(scenario_of "$n")
+  run_row "$scenario" cyclonedds >>"$rows"
+  case "$n" in 3 | 12 | 32) run_row "$scenario" fastdds >>"$rows"; run_row "$scenario" mixed >>"$rows" ;; esac
+done
 rtt_after=$(ddsperf_rtt)
-inproc3=$(inprocess_rate 3 scenarios/formation-converse.toml)
-inproc6=$(inprocess_rate 6 scenarios/formation-six.toml)
-inproc12=$(inprocess_rate 12 bench/formation/formation-twelve.toml)
-
-python3 - "$rtt_before" "$rtt_after" "$layer" "$inproc3" "$inproc6" "$inproc12" "$load" "$out/bench-formation.json" "${rows[@]}" <<'EOF'
-import json, sys
-before, after, layer, i3, i6, i12, load, path = sys.argv[1:9]
-rows = [json.loads(r) for r in sys.argv[9:]]
-num = lambda x: float(x) if x not in ("-", "") else None
-rtts = [x for x in (num(before), num(after)) if x is not None]
-rtt = sum(rtts) / len(rtts) if rtts else None
-inproc = {3: int(i3), 6: int(i6), 12: int(i12)}
-print(f"\nDDS round trip in this run: ddsperf ping/pong (listener) {before} us before, {after} us after; "
-      f"messaging layer VehicleState->GroupTargets Cyclone<->Cyclone {layer} us (median)\n")
-print(f"{'N':>3} {'vendors':<11} {'ticks/s':>8} {'x real':>7} {'us/tick':>8} {'tick/RTT':>8} "
-      f"{'RSS coord':>10} {'RSS vehicles':>14} {'CPU us/tick coord, per vehicle':>31} {'in process':>11}")
-for r in rows:
-    us = 1e6 / r["ticks_per_s"]
-    ratio = f"{us / rtt:8.2f}" if rtt else "       -"
-    print(f"{r['vehicles']:>3} {r['dds']:<11} {r['ticks_per_s']:8.0f} {r['realtime_factor']:7.0f} {us:8.0f} {ratio} "
-          f"{r['rss_coordinator_mib']:8.1f} MiB {r['rss_vehicle_min_mib']:5.1f}-{r['rss_vehicle_max_mib']:4.1f} MiB "
-          f"{r['cpu_us_per_tick_coordinator']:19.0f}, {r['cpu_us_per_tick_vehicle_mean']:9.0f} "
-          f"{inproc[r['vehicles']]:>9} /s")
-print("\ntick/RTT: wall time of one tick over the mean ddsperf round trip of this run. CPU: user + system time of "
-      "each process over its whole life (start-up included) per tick; the sum over the processes, divided by the "
-      "CPUs, bounds the tick rate from above.")
-print("\nticks/s of each run: " + "; ".join(f"N={r['vehicles']} {r['dds']}: " + ", ".join(f"{x:.0f}" for x in r["all_ticks_per_s"]) for r in rows))
-json.dump({"load_average": load, "ddsperf_rtt_us": {"before": num(before), "after": num(after)}, "layer_rtt_us": num(layer),
-           "inprocess_ticks_per_s": inproc, "rows": rows}, open(path, "w"), indent=2)
-print(f"written: {path}")
-EOF
+inproc=()
+for n in $sizes; do inproc+=("$n=$(inprocess_rate "$n" "$(scenario_of "$n")")"); done
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+python3 "$(dirname "${BASH_SOURCE[0]}")/bench-table.py" "$rtt_before" "$rtt_after" "$layer" "$load" "$load_after" \
+  "$out/bench-formation.json" "$rows" "${inproc[@]}"
