@@ -3,8 +3,9 @@
 formation-twelve.toml: its twelve vehicles unchanged, then vehicles 13..N, each with the start
 attitude of vehicle ((i - 13) mod 12) + 1 turned 90 deg about its body x axis (13..24) or body y
 axis (25..32), without inertial attitude sensors (relative estimator: q_v = q_v1 (x) q_1), placed on a
-Fibonacci sphere around vehicle 1 at 140-260 m (the twelve are at 62-269 m), so every vehicle sees
-every other beacon and no three are nearly collinear.
+Fibonacci sphere around vehicle 1 at 140-260 m (the twelve are at 62-269 m; 30-481 m apart in all),
+so every vehicle sees every other beacon and each vehicle's pair with the chief has a triple whose
+smallest interior angle is at least 45 deg (checked from the offsets when the files were written).
 
     bench/formation/make-formation.py 24 32      (run from the repository root)
 """
