@@ -1,6 +1,8 @@
 #pragma once
 // Summary of a run, computed FROM THE TELEMETRY FILES, so a run in one process and a run over DDS
-// are summarised by the same code (the DDS launcher calls summarize() too).
+// are summarised by the same code (the DDS launcher calls summarize() too). The files are read as
+// a stream, every file one row at a time in step (sim::CsvReader), and formation.csv is written as
+// it is derived: the memory a summary needs does not grow with the run's length.
 //
 // Per vehicle (from telemetry/vehicle-<id>.csv; "window" = rows with t ≥ steady_state_start_s):
 //   attitude_est_error_rms_deg     RMS of att_est_error_deg over the window

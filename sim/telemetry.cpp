@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -122,41 +123,68 @@ std::string printable(const std::string& cell) {
   for (char c : cell.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
   return cell.size() > 40 ? out + "..." : out;
 }
+
+// One cell as strtod reads it (nan/inf too). std::from_chars gives the same correctly rounded
+// double without a copy; what it does not take whole (a leading '+' or blank, hex) goes to strtod.
+bool parse_cell(const char* begin, const char* end, double& v) {
+  if (begin == end) return false;
+  const auto res = std::from_chars(begin, end, v);
+  if (res.ec == std::errc() && res.ptr == end) return true;
+  const std::string cell(begin, end);
+  char* parsed_end = nullptr;
+  v = std::strtod(cell.c_str(), &parsed_end);
+  return parsed_end == cell.c_str() + cell.size();
+}
+
 }  // namespace
 
-CsvTable read_csv(const std::string& path) {
+CsvReader::CsvReader(const std::string& path) : path_(path) {
   if (std::filesystem::is_directory(path)) throw TelemetryError(path + ": is a directory, not a telemetry file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TelemetryError(path + ": cannot open the telemetry file");
+  in_.open(path, std::ios::binary);
+  if (!in_) throw TelemetryError(path + ": cannot open the telemetry file");
+  if (!std::getline(in_, line_)) throw TelemetryError(path + ": empty telemetry file");
+  std::stringstream header(line_);
+  for (std::string c; std::getline(header, c, ',');) columns_.push_back(c);
+}
+
+std::size_t CsvReader::index(const std::string& column) const {
+  for (std::size_t i = 0; i < columns_.size(); ++i)
+    if (columns_[i] == column) return i;
+  throw std::out_of_range(path_ + ": no column '" + column + "'");
+}
+
+bool CsvReader::has(const std::string& column) const {
+  return std::find(columns_.begin(), columns_.end(), column) != columns_.end();
+}
+
+bool CsvReader::next(std::vector<double>& row) {
+  if (!std::getline(in_, line_)) return false;
+  ++rows_;
+  const std::size_t line_no = rows_ + 1;
+  row.clear();
+  const char* p = line_.data();
+  const char* end = p + line_.size();
+  while (p <= end) {
+    const char* comma = p;
+    while (comma < end && *comma != ',') ++comma;
+    double v = 0.0;
+    if (!parse_cell(p, comma, v))
+      throw TelemetryError(path_ + ":" + std::to_string(line_no) + ": not a number: '" + printable(std::string(p, comma)) + "'");
+    row.push_back(v);
+    p = comma + 1;
+  }
+  if (row.size() != columns_.size())
+    throw TelemetryError(path_ + ":" + std::to_string(line_no) + ": " + std::to_string(row.size()) + " values for " +
+                         std::to_string(columns_.size()) + " columns");
+  return true;
+}
+
+CsvTable read_csv(const std::string& path) {
+  CsvReader r(path);
   CsvTable t;
   t.source = path;
-  std::string line;
-  if (!std::getline(in, line)) throw TelemetryError(path + ": empty telemetry file");
-  std::stringstream header(line);
-  for (std::string c; std::getline(header, c, ',');) t.columns.push_back(c);
-  std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::vector<double> row;
-    row.reserve(t.columns.size());
-    const char* p = line.c_str();
-    const char* end = p + line.size();
-    while (p <= end) {
-      const char* comma = p;
-      while (comma < end && *comma != ',') ++comma;
-      const std::string cell(p, comma);
-      char* parsed_end = nullptr;
-      const double v = std::strtod(cell.c_str(), &parsed_end);  // reads nan/inf too
-      if (cell.empty() || parsed_end != cell.c_str() + cell.size())
-        throw TelemetryError(path + ":" + std::to_string(line_no) + ": not a number: '" + printable(cell) + "'");
-      row.push_back(v);
-      p = comma + 1;
-    }
-    if (row.size() != t.columns.size())
-      throw TelemetryError(path + ":" + std::to_string(line_no) + ": " + std::to_string(row.size()) +
-                               " values for " + std::to_string(t.columns.size()) + " columns");
-    t.rows.push_back(std::move(row));
-  }
+  t.columns = r.columns();
+  for (std::vector<double> row; r.next(row);) t.rows.push_back(row);
   return t;
 }
 

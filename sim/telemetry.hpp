@@ -64,7 +64,30 @@ class TelemetryError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws TelemetryError naming the file (and line).
+// Reads a telemetry file row by row (one row in memory: what a summary of a run of any length
+// needs). The header is read by the constructor. Throws TelemetryError naming the file (and line).
+class CsvReader {
+ public:
+  explicit CsvReader(const std::string& path);
+  const std::vector<std::string>& columns() const { return columns_; }
+  // Index of a column; throws std::out_of_range naming the column and file when absent.
+  std::size_t index(const std::string& column) const;
+  bool has(const std::string& column) const;
+  // The next row into `row` (resized to the columns); false at the end of the file.
+  bool next(std::vector<double>& row);
+  std::size_t rows_read() const { return rows_; }
+  const std::string& source() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::vector<std::string> columns_;
+  std::string line_;
+  std::size_t rows_ = 0;
+};
+
+// The whole file in memory (tests, small files; summaries stream with CsvReader). Throws
+// TelemetryError naming the file (and line).
 CsvTable read_csv(const std::string& path);
 
 }  // namespace formsim::sim

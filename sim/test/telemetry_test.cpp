@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 
 #include "vehicle/random.hpp"
@@ -48,6 +50,61 @@ TEST(Telemetry, WriteReadRoundTrip) {
   EXPECT_EQ(t.rows[0][2], -2.5e-300);
   EXPECT_THROW(t.index("z"), std::out_of_range);
   EXPECT_EQ(sha256_hex_of_file(path).size(), 64u);
+  std::remove(path.c_str());
+}
+
+TEST(Telemetry, ReaderStreamsRowsAndReadsCellsAsStrtodDoes) {
+  // GIVEN cells in the forms strtod takes (shortest round trip, nan, a '+' sign, a blank, hex)
+  const std::string path = ::testing::TempDir() + "formsim_telemetry_reader_test.csv";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "tick,x\n0,0.1\n1,nan\n2,+1.5\n3, 2\n4,0x1p-3\n5,-2.5e-300\n";
+  }
+  // WHEN it is read row by row
+  CsvReader r(path);
+  EXPECT_EQ(r.columns(), (std::vector<std::string>{"tick", "x"}));
+  EXPECT_EQ(r.index("x"), 1u);
+  EXPECT_THROW(r.index("y"), std::out_of_range);
+  std::vector<double> row, x;
+  while (r.next(row)) x.push_back(row[1]);
+  // THEN every value is strtod's (from_chars for the plain ones, strtod for the others)
+  ASSERT_EQ(x.size(), 6u);
+  EXPECT_EQ(r.rows_read(), 6u);
+  EXPECT_EQ(x[0], std::strtod("0.1", nullptr));
+  EXPECT_TRUE(std::isnan(x[1]));
+  EXPECT_EQ(x[2], 1.5);
+  EXPECT_EQ(x[3], 2.0);
+  EXPECT_EQ(x[4], 0.125);
+  EXPECT_EQ(x[5], -2.5e-300);
+  std::remove(path.c_str());
+}
+
+TEST(Telemetry, ReaderNamesFileAndLineOfABadRow) {
+  const std::string path = ::testing::TempDir() + "formsim_telemetry_bad_test.csv";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "tick,x\n0,1\n1,1x\n";
+  }
+  CsvReader r(path);
+  std::vector<double> row;
+  EXPECT_TRUE(r.next(row));
+  try {
+    r.next(row);
+    FAIL() << "a cell that is not a number must throw";
+  } catch (const TelemetryError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":3: not a number: '1x'");
+  }
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "tick,x\n0,1,2\n";
+  }
+  CsvReader ragged(path);
+  try {
+    ragged.next(row);
+    FAIL() << "a ragged row must throw";
+  } catch (const TelemetryError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":2: 3 values for 2 columns");
+  }
   std::remove(path.c_str());
 }
 
