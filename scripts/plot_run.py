@@ -6,8 +6,9 @@ usage: plot_run.py OUT_DIR
 Reads OUT_DIR/telemetry/vehicle-<id>.csv (and OUT_DIR/telemetry/formation.csv when present) and
 writes PNG files to OUT_DIR/plots/: estimation error, pointing error, rate-estimation error (with
 the raw gyro error dashed), per vehicle the wheel speeds and torques, thruster torques and gyro
-drift (estimate and truth), and for formations the pairwise angles, relative-attitude errors and
-target errors. Column names: scenarios/README.md ("Output"). Log axes for errors and pairwise angles (values
+drift (estimate and truth), per MEKF vehicle the estimation error of each axis inside the filter's
+±3σ envelope (from att_sigma_*/drift_sigma_*), and for formations the pairwise angles,
+relative-attitude errors and target errors. Column names: scenarios/README.md ("Output"). Log axes for errors and pairwise angles (values
 <= 0 are not drawn: no floor), coordinator phase changes marked, series decimated to about
 MAX_POINTS points keeping each bucket's largest magnitude (a 6000 s run plots fast, in little memory).
 """
@@ -33,6 +34,7 @@ def read(path, max_points=MAX_POINTS):
     with open(path, newline="") as f:
         header = next(csv.reader(f))
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    header, data = with_estimation_errors(header, data)  # before decimation: a row's quaternions together
     n = data.shape[0]
     stride = max(1, -(-n // max_points))
     if stride > 1:
@@ -43,6 +45,62 @@ def read(path, max_points=MAX_POINTS):
         pick[:, 0] = head[:, 0, 0]  # t_s: the bucket's first time
         data = np.vstack([pick, data[m:]]) if m < n else pick
     return header, {name: data[:, i] for i, name in enumerate(header)}
+
+
+def compose(p, q):
+    """p ⊗ q row by row, vector part first, A(p ⊗ q) = A(p) A(q) (Shuster; sim/ and DESIGN.md)."""
+    pv, p4, qv, q4 = p[:, :3], p[:, 3:], q[:, :3], q[:, 3:]
+    return np.hstack([p4 * qv + q4 * pv - np.cross(pv, qv), p4 * q4 - np.sum(pv * qv, axis=1, keepdims=True)])
+
+
+def with_estimation_errors(header, data):
+    """Appends att_err_{x,y,z}_deg, the MEKF's error vector a (body axes) of q_true = δq(a) ⊗ q_est,
+    δq(a) = [a/2, 1]/‖·‖, so a = 2 δq_v/δq_4 with δq = q_true ⊗ q_est⁻¹; and drift_err_{x,y,z}_rad_s
+    = drift_est − drift_true. These are what att_sigma_* and drift_sigma_* are the 1σ of."""
+    if not all(f"q_{w}_{i}" in header for w in ("true", "est") for i in range(1, 5)):
+        return header, data
+    col = {n: i for i, n in enumerate(header)}
+    qt = data[:, [col[f"q_true_{i}"] for i in range(1, 5)]]
+    qe = data[:, [col[f"q_est_{i}"] for i in range(1, 5)]] * np.array([-1.0, -1.0, -1.0, 1.0])
+    d = compose(qt, qe)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.degrees(2.0 * d[:, :3] / d[:, 3:])
+    extra, names = [a], [f"att_err_{x}_deg" for x in "xyz"]
+    if all(f"drift_{w}_{x}_rad_s" in header for w in ("est", "true") for x in "xyz"):
+        extra.append(np.column_stack([data[:, col[f"drift_est_{x}_rad_s"]] - data[:, col[f"drift_true_{x}_rad_s"]]
+                                      for x in "xyz"]))
+        names += [f"drift_err_{x}_rad_s" for x in "xyz"]
+    return header + names, np.hstack([data] + extra)
+
+
+def sigma_envelopes(plots, vid, cols):
+    """Per axis the MEKF's estimation error with its ±3σ envelope (att_sigma_*, drift_sigma_*), for a
+    vehicle whose MEKF ran; a symmetric-log axis, linear within the smallest 3σ: the error spans
+    decades between a large initial error and the steady state."""
+    groups = [("att_err_{}_deg", "att_sigma_{}_deg", "attitude error a [deg]", "a: q_true = δq(a) ⊗ q_est"),
+              ("drift_err_{}_rad_s", "drift_sigma_{}_rad_s", "drift error [rad/s]", "estimate − truth")]
+    groups = [g for g in groups if all(g[0].format(x) in cols and g[1].format(x) in cols for x in "xyz")
+              and np.any(np.isfinite(cols[g[1].format("x")]))]
+    if not groups:
+        return
+    fig, axes = plt.subplots(3, len(groups), figsize=(5.5 * len(groups), 7), squeeze=False, sharex=True)
+    t = cols["t_s"]
+    for j, (err, sig, label, what) in enumerate(groups):
+        for i, x in enumerate("xyz"):
+            ax = axes[i][j]
+            s3 = 3.0 * np.abs(cols[sig.format(x)])
+            ax.fill_between(t, -s3, s3, color="C0", alpha=0.25, lw=0, label="±3σ (filter covariance)")
+            ax.plot(t, cols[err.format(x)], lw=0.7, color="k", label=f"error ({what})")
+            floor = np.nanmin(s3[s3 > 0]) if np.any(s3 > 0) else 1.0
+            ax.set_yscale("symlog", linthresh=floor)
+            ax.set_ylabel(f"{label}, body {x}", fontsize=8)
+            ax.grid(True, alpha=0.3)
+        axes[0][j].legend(fontsize=7, loc="upper right")
+        axes[-1][j].set_xlabel("time [s]")
+    fig.suptitle(f"vehicle {vid}: MEKF estimation error and its ±3σ", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(plots, f"vehicle-{vid}-estimation-3sigma.png"), dpi=110)
+    plt.close(fig)
 
 
 def readable(column):
@@ -173,6 +231,9 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-actuators.png"), dpi=110)
         plt.close(fig)
+
+    for vid, cols in data.items():
+        sigma_envelopes(plots, vid, cols)
 
     for vid, cols in data.items():  # opt-in [vehicle.disturbances]: |τ| of each environment torque
         torques = [c for c in ("srp_torque_nm", "drag_torque_nm", "dipole_torque_nm") if c in cols]

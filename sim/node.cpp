@@ -462,6 +462,16 @@ void append_orbit_telemetry(std::vector<double>& row, const VehicleSpec& spec, c
 }
 }  // namespace
 
+namespace {
+// σ of a (deg) and of the drift (rad/s) of the active MEKF; NaN without one (another estimator is
+// active) and for the drift in attitude-only mode (not estimated: its block of P is zero).
+void append_mekf_sigmas(std::vector<double>& row, const vehicle::Mekf* mekf) {
+  const bool drift = mekf && mekf->parameters().mode != vehicle::MekfMode::kAttitudeOnly;
+  for (int i = 0; i < 3; ++i) row.push_back(mekf ? std::sqrt(mekf->covariance()(i, i)) * kRadToDeg : kNaN);
+  for (int i = 3; i < 6; ++i) row.push_back(drift ? std::sqrt(mekf->covariance()(i, i)) : kNaN);
+}
+}  // namespace
+
 std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec) {
   std::vector<std::string> c = {"t_s", "tick"};
   for (int i = 1; i <= 4; ++i) c.push_back("q_true_" + std::to_string(i));
@@ -479,6 +489,9 @@ std::vector<std::string> VehicleNode::telemetry_columns(const VehicleSpec& spec)
                         "estimator", "estimator_health", "controller_mode", "target_kind", "reference_error_deg",
                         "gain_updates", "sun_valid", "earth_valid", "star_tracker_valid", "los_count"})
     c.emplace_back(s);
+  // The MEKF's 1σ (√ of the covariance diagonal) of the attitude error a (body axes) and the drift.
+  for (const char* a : {"x", "y", "z"}) c.push_back(std::string("att_sigma_") + a + "_deg");
+  for (const char* a : {"x", "y", "z"}) c.push_back(std::string("drift_sigma_") + a + "_rad_s");
   if (spec.plant.star_tracker.has_exclusions()) {
     for (const char* s : {"st_sun_angle_deg", "st_earth_limb_angle_deg", "st_moon_angle_deg"}) c.emplace_back(s);
   }
@@ -720,6 +733,7 @@ VehicleTickOutput VehicleNode::tick(std::int64_t k, const VehicleTickInput& in) 
   row.push_back(earth_valid ? 1.0 : 0.0);
   row.push_back(st_valid ? 1.0 : 0.0);
   row.push_back(static_cast<double>(rep.los.size()));
+  append_mekf_sigmas(row, m.mekf && m.active == AttitudeEstimator::kMekf ? &*m.mekf : nullptr);
   if (m.spec.plant.star_tracker.has_exclusions()) {  // opt-in: the truth angles of the exclusion cones
     const vehicle::StarTrackerExclusion e =
         vehicle::star_tracker_exclusion(m.spec.plant.star_tracker, x.q_body_eci, x.r_eci_m, r_sun, m.env.r_moon_eci_m);

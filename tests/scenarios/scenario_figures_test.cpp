@@ -25,6 +25,7 @@
 #include "sim/scenario.hpp"
 #include "sim/summary.hpp"
 #include "sim/telemetry.hpp"
+#include "vehicle/attitude.hpp"
 
 #ifndef FORMSIM_SCENARIO_DIR
 #error "FORMSIM_SCENARIO_DIR must name the scenarios/ folder (set by CMake)"
@@ -537,6 +538,75 @@ TEST(Figures, ConverseIsTheFastestStrategyThenIndependentThenLeaderAndChiefFirst
     EXPECT_LT(converse, independent) << "seed " << seed;
     EXPECT_LT(independent, aligned_s[coordinator::Strategy::kLeaderFollowing]) << "seed " << seed;
     EXPECT_LT(independent, aligned_s[coordinator::Strategy::kChiefFirst]) << "seed " << seed;
+  }
+}
+
+// ---- the MEKF's logged covariance (att_sigma_*, drift_sigma_*) ----
+
+// a of the MEKF's error definition, q̄_true = δq̄(a) ⊗ q̄_est with δq̄(a) = [a/2, 1]/‖·‖ (body axes,
+// rad): a = 2 δq̄_v / δq̄₄, δq̄ = q̄_true ⊗ q̄_est⁻¹.
+vehicle::Vec3 attitude_error(const CsvTable& t, std::size_t row) {
+  const auto q = [&](const std::string& p) {
+    const auto& r = t.rows[row];
+    return vehicle::Quaternion(r[t.index(p + "1")], r[t.index(p + "2")], r[t.index(p + "3")], r[t.index(p + "4")]);
+  };
+  const vehicle::Quaternion d = vehicle::compose(q("q_true_"), vehicle::inverse(q("q_est_")));
+  return 2.0 * vehicle::Vec3(d[0], d[1], d[2]) / d[3];
+}
+
+TEST(Figures, MekfErrorsLieInsideTheirLoggedThreeSigma) {
+  // GIVEN mekf-vectors (Sun + Earth MEKF) at 16 seeds, rows of the steady-state window (t ≥ 50 s)
+  // WHEN each axis of the true estimation error a is divided by the logged σ of that axis
+  // THEN (1) at least 99 % of |a_i| are ≤ 3σ_i: a consistent Gaussian error gives 99.73 %, a σ
+  //      too small by 2× only 86.6 %; the rows of one run are strongly correlated (the per-seed mean
+  //      of z² spreads 0.1–1.5), so the 16 runs hold some hundreds of independent samples and the
+  //      share's standard error near p = 0.27 % is ≈ 0.25 %: 99 % is 3 standard errors below;
+  //  (2) the mean of z² = (a_i/σ_i)² (NEES per degree of freedom, 1 for a consistent filter) lies
+  //      in [0.25, 2], i.e. σ right within a factor 2 / √2. The filter runs with the paper's
+  //      constant R and Q, not the sensors' true noise, so exact consistency is not expected
+  //      (measured 0.55: slightly conservative); a wrong axis frame, degrees for radians (57×) or a
+  //      variance for a σ (~1000× at σ ≈ 1e-3 rad) would be far outside.
+  std::size_t inside = 0, n = 0;
+  double z2 = 0.0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    run("mekf-vectors", seed);
+    const CsvTable t = read_csv(vehicle_telemetry_path(out_dir("mekf-vectors", seed), 1));
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      if (t.rows[r][t.index("t_s")] < 50.0) continue;
+      const vehicle::Vec3 a = attitude_error(t, r);
+      int axis = 0;
+      for (const char* x : {"x", "y", "z"}) {
+        const double sigma = t.rows[r][t.index(std::string("att_sigma_") + x + "_deg")] * kDeg;
+        ASSERT_TRUE(std::isfinite(sigma) && sigma > 0.0) << "seed " << seed << " row " << r;
+        const double z = a[axis++] / sigma;
+        inside += std::abs(z) <= 3.0 ? 1 : 0;
+        z2 += z * z;
+        ++n;
+      }
+    }
+  }
+  const double share = static_cast<double>(inside) / static_cast<double>(n);
+  RecordProperty("share_inside_3sigma", std::to_string(share));
+  RecordProperty("mean_z2", std::to_string(z2 / static_cast<double>(n)));
+  EXPECT_GE(share, 0.99);
+  EXPECT_GE(z2 / static_cast<double>(n), 0.25);
+  EXPECT_LE(z2 / static_cast<double>(n), 2.0);
+}
+
+TEST(Figures, SigmaColumnsAreNanWithoutAnMekfAndDriftSigmaWithoutADriftEstimate) {
+  // GIVEN a q-method observer (no covariance) and an MEKF that does not estimate the drift
+  run("observer-qmethod");
+  run("mekf-no-drift-estimate");
+  const CsvTable q = read_csv(vehicle_telemetry_path(out_dir("observer-qmethod", 1), 1));
+  const CsvTable m = read_csv(vehicle_telemetry_path(out_dir("mekf-no-drift-estimate", 1), 1));
+  // THEN every σ is NaN for the observer; the MEKF's attitude σ is finite, its drift σ NaN
+  for (const char* x : {"x", "y", "z"}) {
+    for (const std::string& c : {std::string("att_sigma_") + x + "_deg", std::string("drift_sigma_") + x + "_rad_s"})
+      for (const auto& r : q.rows) ASSERT_TRUE(std::isnan(r[q.index(c)])) << c;
+    for (const auto& r : m.rows) {
+      ASSERT_TRUE(std::isfinite(r[m.index(std::string("att_sigma_") + x + "_deg")]));
+      ASSERT_TRUE(std::isnan(r[m.index(std::string("drift_sigma_") + x + "_rad_s")]));
+    }
   }
 }
 
