@@ -3,6 +3,11 @@
 
 usage: plot_run.py OUT_DIR
 
+A Monte-Carlo (or sweep) output, OUT_DIR/seed-*/telemetry (OUT_DIR/<value>/seed-*/ for a sweep),
+gets overlays instead: OUT_DIR/plots/monte-carlo-*.png, every seed's trace thin with the 5/50/95 %
+envelope over the seeds, per vehicle (estimation, pointing, rate-estimation error) and for
+formations the max pairwise angle.
+
 Reads OUT_DIR/telemetry/vehicle-<id>.csv (and OUT_DIR/telemetry/formation.csv when present) and
 writes PNG files to OUT_DIR/plots/: estimation error, pointing error, rate-estimation error (with
 the raw gyro error dashed), per vehicle the wheel speeds and torques, thruster torques and gyro
@@ -27,13 +32,21 @@ import numpy as np  # noqa: E402
 MAX_POINTS = 4000  # per series: a 6000 s run at 10 Hz is 60 000 rows
 
 
-def read(path, max_points=MAX_POINTS):
-    """The columns of a telemetry CSV (NumPy's C reader), decimated to at most about max_points
-    rows: each kept point is the row-bucket's value of largest magnitude (so error peaks and
-    saturations stay visible), its time the bucket's first."""
+# Columns the plots draw (or derive from): the others are not parsed (a third of the time of a read).
+PLOTTED = ("t_s", "q_true_", "q_est_", "drift_", "wheel_", "thruster_", "att_est_error_deg", "pointing_error_deg",
+           "rate_est_error_deg_s", "gyro_error_deg_s", "att_sigma_", "srp_", "drag_", "dipole_", "angle_",
+           "relerr_", "max_pairwise", "target_error_")
+
+
+def read(path, max_points=MAX_POINTS, keep=PLOTTED):
+    """The columns of a telemetry CSV whose names start with one of `keep` (NumPy's C reader),
+    decimated to at most about max_points rows: each kept point is the row-bucket's value of largest
+    magnitude (so error peaks and saturations stay visible), its time the bucket's first."""
     with open(path, newline="") as f:
         header = next(csv.reader(f))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    use = [i for i, c in enumerate(header) if c.startswith(keep)]
+    header = [header[i] for i in use]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=use)
     header, data = with_estimation_errors(header, data)  # before decimation: a row's quaternions together
     n = data.shape[0]
     stride = max(1, -(-n // max_points))
@@ -155,12 +168,77 @@ def plot_columns(ax, t, cols, names, labels=None, log=False):
         ax.legend(fontsize=7)
 
 
+MC_METRICS = (("att_est_error_deg", "attitude estimation error [deg]"), ("pointing_error_deg", "pointing error to target [deg]"),
+              ("rate_est_error_deg_s", "rate estimation error [deg/s]"))
+MC_POINTS = 600  # per seed and series: 64 seeds x 3 vehicles stay small
+
+
+def monte_carlo_runs(out):
+    """The seed folders of a Monte-Carlo (or sweep) output: {group: [seed folder, ...]}, a group per
+    folder that holds seed-*/telemetry (OUT itself, or each sweep value's folder under it)."""
+    groups = {}
+    for root in [out] + sorted(glob.glob(os.path.join(out, "*", ""))):
+        seeds = sorted(glob.glob(os.path.join(root, "seed-*", "telemetry")), key=lambda p: int(p.split(os.sep)[-2][5:]))
+        if seeds:
+            groups[os.path.relpath(root, out)] = [os.path.dirname(p) for p in seeds]
+    return groups
+
+
+def monte_carlo_plots(out, groups):
+    """Per group, vehicle and metric: every seed's trace thin, and the 5/50/95 % envelope over the
+    seeds at each decimated point (each seed decimated on the same row buckets, its value the
+    bucket's largest magnitude, so the envelope is that of the per-bucket peaks); log axis."""
+    plots = os.path.join(out, "plots")
+    os.makedirs(plots, exist_ok=True)
+    for group, seeds in groups.items():
+        tag = "" if group == "." else group.replace(os.sep, "_") + "-"
+        traces = {}  # (file, column) -> (t, [values per seed])
+        for seed in seeds:
+            files = sorted(glob.glob(os.path.join(seed, "telemetry", "vehicle-*.csv")))
+            formation = os.path.join(seed, "telemetry", "formation.csv")
+            for path in files + ([formation] if os.path.exists(formation) else []):
+                name = os.path.basename(path)[:-4]
+                want = ("t_s",) + (("max_pairwise_angle_deg",) if name == "formation" else tuple(m for m, _ in MC_METRICS))
+                _, cols = read(path, MC_POINTS, keep=want)
+                for c in want[1:]:
+                    if c in cols and np.any(np.isfinite(cols[c])):
+                        t, runs = traces.setdefault((name, c), (cols["t_s"], []))
+                        if len(cols[c]) == len(t):  # a vehicle lost early in one seed: left out of the envelope
+                            runs.append(cols[c])
+        labels = dict(MC_METRICS, max_pairwise_angle_deg="max pairwise angle [deg]")
+        for (name, c), (t, runs) in sorted(traces.items()):
+            v = np.array(runs)
+            fig, ax = plt.subplots(figsize=(8, 4))
+            for r in v:
+                ax.plot(t, positive(r), lw=0.3, color="0.6", alpha=0.6)
+            with np.errstate(invalid="ignore"):
+                p5, p50, p95 = np.nanpercentile(np.where(v > 0, v, np.nan), [5, 50, 95], axis=0)
+            ax.fill_between(t, p5, p95, color="C0", alpha=0.3, lw=0, label="5–95 % of the seeds")
+            ax.plot(t, p50, color="C0", lw=1.2, label="median")
+            ax.plot([], [], lw=0.3, color="0.6", label=f"{len(v)} seeds")
+            ax.set_yscale("log")
+            ax.set_xlabel("time [s]")
+            who = "formation" if name == "formation" else "vehicle " + name[len("vehicle-"):]
+            ax.set_ylabel(labels[c])
+            ax.set_title(f"{who}{' (' + group + ')' if tag else ''}: Monte Carlo", fontsize=10)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+            fig.tight_layout()
+            fig.savefig(os.path.join(plots, f"monte-carlo-{tag}{name}-{c.replace('_deg_s', '').replace('_deg', '')}.png"), dpi=110)
+            plt.close(fig)
+    return 0
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
         return 2
     out = sys.argv[1]
     tel = os.path.join(out, "telemetry")
+    if not os.path.isdir(tel):
+        groups = monte_carlo_runs(out)
+        if groups:
+            return monte_carlo_plots(out, groups)
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
     vehicles = sorted(glob.glob(os.path.join(tel, "vehicle-*.csv")))

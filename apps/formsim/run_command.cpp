@@ -225,7 +225,7 @@ void run(RunOptions o) {
     throw std::invalid_argument(e.what());
   }
   const std::vector<sim::MonteCarloCase> mine = sim::shard_cases(plan);
-  if (!o.no_plots && !mine.empty()) run_plots(o, (fs::path(o.out) / mine.front().dir).string());
+  if (!o.no_plots && !mine.empty()) run_plots(o, o.out);  // the seeds overlaid, with their 5/50/95 % envelope
 }
 
 }  // namespace

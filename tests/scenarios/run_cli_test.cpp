@@ -95,6 +95,19 @@ int lines(const std::string& s) {
   return n;
 }
 
+TEST(RunCli, MonteCarloPlotsOverlayTheSeedsWithTheirEnvelope) {
+  // GIVEN a 3-seed formation Monte Carlo WHEN it runs with plots THEN the overlays of the seeds are
+  // drawn for every vehicle and for the formation
+  const fs::path out = work_dir() / "mc-plots";
+  fs::remove_all(out);
+  const Result r = run({"run", scenario("formation-converse"), "--inprocess", "-q", "--monte-carlo", "3", "--set", "duration_s=40", "--set", "steady_state_start_s=20",
+                        "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"plots/monte-carlo-vehicle-1-att_est_error.png", "plots/monte-carlo-vehicle-3-att_est_error.png",
+                        "plots/monte-carlo-formation-max_pairwise_angle.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
 TEST(RunCli, WritesTelemetrySummaryAndPlots) {
   const fs::path out = work_dir() / "converse";
   fs::remove_all(out);
