@@ -87,6 +87,8 @@ set_tests_properties(formation_bad_samples_rejected PROPERTIES RUN_SERIAL TRUE) 
 formsim_formation_test(formation_launcher_interrupt 90 interrupt)
 # The README's main command, verbatim.
 formsim_formation_test(formation_readme_command 120 readme)
+# `formsim run … | cat`: progress lines during the run, decisions as they happen, -q.
+formsim_formation_test(formation_progress_lines 150 progress)
 
 # Unit tests without DDS traffic: the processes' conversions carry sim/ values bit for bit; a
 # summary after a vehicle was lost.

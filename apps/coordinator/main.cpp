@@ -43,6 +43,7 @@
 #include "messaging/lockstep.hpp"
 #include "messaging/participant.hpp"
 #include "messaging/presence.hpp"
+#include "coordinator/group_coordinator.hpp"
 #include "sim/journal.hpp"
 #include "sim/node.hpp"
 #include "sim/runner.hpp"
@@ -432,8 +433,10 @@ class CoordinatorProcess {
       journal(k, in, beacons);  // before the targets of tick k leave (sim/journal.hpp)
       if (node_) {
         out = node_->tick(k, in);
-        for (const sim::DecisionValue& d : out->decisions)
+        for (const sim::DecisionValue& d : out->decisions) {
           decisions_.push_back({{"tick", d.tick}, {"kind", d.kind}, {"vehicle", d.vehicle_id}, {"reason", d.reason}});
+          print_decision(d);
+        }
       }
       if (k + 1 < ticks) {
         pace(k);
@@ -599,6 +602,15 @@ class CoordinatorProcess {
                  "formsim-coordinator: decision at tick %lld: %s lost, %s; last heard at wall clock %.6f, declared at "
                  "%.6f (%.3f s later); the formation continues without it\n",
                  static_cast<long long>(at), mb.pid.c_str(), why.c_str(), wall - silent, wall, silent);
+  }
+
+  // A decision as it is taken (the launcher shows it, also with -q); a loss has its own line above.
+  static void print_decision(const sim::DecisionValue& d) {
+    const auto kind = static_cast<formsim::coordinator::DecisionKind>(d.kind);
+    if (kind == formsim::coordinator::DecisionKind::kVehicleLost) return;
+    const std::string who = d.vehicle_id != 0 ? ", vehicle " + std::to_string(d.vehicle_id) : "";  // 0: the formation
+    std::fprintf(stderr, "formsim-coordinator: decision at tick %lld: %s%s%s%s\n", static_cast<long long>(d.tick),
+                 formsim::coordinator::to_string(kind), who.c_str(), d.reason.empty() ? "" : ": ", d.reason.c_str());
   }
 
   // Ticks this process ran live (not replayed from the journal).

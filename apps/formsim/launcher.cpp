@@ -32,6 +32,7 @@
 
 #include "apps/cli/cli.hpp"
 #include "apps/formsim/faults.hpp"
+#include "apps/formsim/progress.hpp"
 #include "sim/runner.hpp"
 #include "sim/summary.hpp"
 
@@ -231,6 +232,12 @@ class Launch {
     if (!failure_.empty()) throw std::runtime_error(failure_);
   }
 
+  // Progress lines on stdout (apps/formsim/progress.hpp) from the coordinator's progress reports.
+  void progress_lines(Progress lines, double step_s) {
+    lines_.emplace(std::move(lines));
+    step_s_ = step_s;
+  }
+
   const std::vector<Child>& children() const { return children_; }
   const FaultLog& faults() const { return faults_; }
   double run_wall_s() const { return run_started_ && run_ended_ ? Seconds(*run_ended_ - *run_started_).count() : 0.0; }
@@ -295,6 +302,7 @@ class Launch {
         inject(done);
         if (done == total) run_ended_ = Clock::now();
         show_progress(done, total);
+        if (lines_) lines_->ticks(done, total, step_s_);
         return;
       }
     }
@@ -507,6 +515,8 @@ class Launch {
   std::vector<Child> children_;
   bool progress_;
   bool quiet_;
+  std::optional<Progress> lines_;
+  double step_s_ = 0.0;
   std::int64_t ticks_;
   bool progress_shown_ = false;
   Clock::time_point last_progress_{};
@@ -726,6 +736,8 @@ nlohmann::json run_distributed(const sim::Scenario& sc, const std::string& scena
 
   Launch launch(std::move(children), show_progress, o.quiet, sc.ticks(), std::move(kills), o.restart_on_crash);
   launch.coordinator_timeout_s_ = coordinator_timeout_s;
+  if (!o.quiet && isatty(STDOUT_FILENO) != 1)
+    launch.progress_lines(Progress(sc.name + " seed " + std::to_string(sc.seed), false, o.progress_interval_s), sc.step_s);
   const auto t0 = Clock::now();
   launch.run(order, o.start_stagger_s);
   const double total_wall_s = Seconds(Clock::now() - t0).count();

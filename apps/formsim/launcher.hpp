@@ -43,6 +43,9 @@ struct LauncherOptions {
   bool realtime = false;
   double speed = 1.0;
   bool quiet = false;
+  // When stdout is not a terminal: a progress line every this many seconds (tick, simulated time,
+  // ticks/s, ETA; formsim run --progress-interval; 0: at every report of the coordinator); -q: none.
+  double progress_interval_s = 5.0;
   double max_telemetry_gb = sim::kDefaultMaxTelemetryGb;  // passed to every child (formsim run --max-telemetry-gb)
   // Faults (docs/LOCKSTEP.md "Faults"): SIGKILL PROCESS when the run reaches TICK ("vehicle-2@2000",
   // "coordinator@1000": the active coordinator, "standby@500"); restart crashed processes from their

@@ -204,7 +204,10 @@ void run(RunOptions o) {
   if (!o.inprocess) {  // one process per vehicle plus the coordinator, over DDS
     if (o.monte_carlo > 0) throw std::invalid_argument("--monte-carlo: needs --inprocess");
     o.launcher.max_telemetry_gb = o.max_telemetry_gb;
-    const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, isatty(STDERR_FILENO) == 1);
+    o.launcher.progress_interval_s = o.progress_interval_s;
+    // The bar on a terminal; with stdout piped, lines on stdout instead (and no bar beside them).
+    const bool bar = isatty(STDERR_FILENO) == 1 && isatty(STDOUT_FILENO) == 1;
+    const nlohmann::json s = run_distributed(sc, o.scenario, o.seed, o.out, o.launcher, bar);
     print_summary(s);
     if (!o.no_plots) run_plots(o, o.out);
     std::printf("outputs: %s/ (summary.json, telemetry/, plots/, logs/, stats/)\n", o.out.c_str());

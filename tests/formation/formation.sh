@@ -208,6 +208,28 @@ case "$case_name" in
     echo "SIGINT: launcher exit 1, all of $(echo $pids | wc -w) processes gone" >&2
     ;;
 
+  progress)
+    # `formsim run … | cat` over DDS: stdout is a pipe, so a progress line (tick, simulated time,
+    # ticks/s, ETA) every --progress-interval seconds WHILE the run goes (each line stamped on
+    # arrival: the first comes ≥ 5 s before the last of a 20 s run), and the coordinator's decision
+    # (the convergence phase change) as it happens; -q: the decision, no progress lines.
+    stamp() { while IFS= read -r l; do printf '%s %s\n' "$(date +%s.%N)" "$l"; done; }
+    timeout 120 "$formsim" run "$scen/formation-converse.toml" --out "$work/prog" --no-plots --domain "$domain" --dds cyclonedds \
+      --realtime --speed 20 --progress-interval 2 2>&1 | stamp >"$work/prog.out"
+    [[ ${PIPESTATUS[0]} == 0 ]] || die "the run failed: $(tail -n 3 "$work/prog.out")"
+    cat "$work/prog.out" >&2
+    n=$(grep -cE '^[0-9.]+ progress: formation-converse seed 1 tick [0-9]+/4000, t = [0-9.]+ s, [0-9]+ ticks/s, ETA [0-9]+ s$' "$work/prog.out" || true)
+    ((n >= 5)) || die "expected ≥ 5 progress lines in a 20 s run at 2 s intervals, got $n"
+    first=$(grep -m1 ' progress: ' "$work/prog.out" | cut -d' ' -f1)
+    last=$(tail -n 1 "$work/prog.out" | cut -d' ' -f1)
+    awk -v a="$first" -v b="$last" 'BEGIN {exit !(b - a >= 5)}' || die "progress lines not printed during the run ($first .. $last)"
+    grep -q 'decision at tick [0-9]*: phase change' "$work/prog.out" || die "no decision line"
+    timeout 120 "$formsim" run "$scen/formation-converse.toml" --out "$work/quiet" --no-plots --domain "$domain" --dds cyclonedds \
+      -q 2>&1 | cat >"$work/quiet.out"
+    grep -q ' progress: ' "$work/quiet.out" && die "-q printed progress lines"
+    grep -q 'decision at tick [0-9]*: phase change' "$work/quiet.out" || die "-q hid the decision"
+    ;;
+
   readme)
     # The README's command, as written, from a checkout's top folder: default vendor, domain and
     # output folder, plots included; it says where the outputs are.
