@@ -24,6 +24,10 @@ enum class Quantity : std::uint32_t {
   kStarTracker,
   kGyro,
   kThruster,
+  kSunMisalignment,
+  kHorizonMisalignment,
+  kWheelFriction,
+  kBeaconNoise,
 };
 
 vehicle::Rng stream(const Scenario& sc, VehicleId id, Quantity q) {
@@ -76,6 +80,41 @@ Mat3 draw_inertia(const Scenario& sc, const VehicleSpec& v) {
                                                      " in 100 draws: the inertia dispersions are too wide");
 }
 
+// Sensor misalignments, wheel friction and the LOS sensor's noise: the truth changes, what the
+// vehicle believes (the mounting its readings state, the friction its wheel driver compensates, the
+// σ_m of its LOS covariance) stays nominal.
+void disperse_sensors_and_wheels(const Scenario& sc, VehicleSpec& v, nlohmann::json& r) {
+  const DispersionSpec& d = sc.dispersions;
+  vehicle::PlantParams& p = v.plant;
+  if (d.sensor_misalignment_deg > 0.0) {
+    const auto draw = [&](Quantity q) {
+      vehicle::Rng rng = stream(sc, v.id, q);
+      return gaussian3(rng, d.sensor_misalignment_deg * environment::kDegToRad);
+    };
+    const Vec3 sun = draw(Quantity::kSunMisalignment), horizon = draw(Quantity::kHorizonMisalignment);
+    p.sun_sensor.misalignment = vehicle::from_rotation_vector(sun);
+    p.horizon_sensor.misalignment = vehicle::from_rotation_vector(horizon);
+    const Vec3 s = sun / environment::kDegToRad, h = horizon / environment::kDegToRad;
+    r["sensor_misalignment_deg"] = {{"sun", {s.x(), s.y(), s.z()}}, {"horizon", {h.x(), h.y(), h.z()}}};
+  }
+  if (d.wheel_friction_percent > 0.0) {
+    vehicle::Rng rng = stream(sc, v.id, Quantity::kWheelFriction);
+    const double coulomb = scale(rng, d.wheel_friction_percent);
+    const double viscous = scale(rng, d.wheel_friction_percent);
+    p.driver_wheel = p.dynamics.wheel;
+    p.dynamics.wheel.coulomb_friction_nm *= coulomb;
+    p.dynamics.wheel.viscous_friction_nm_s_rad *= viscous;
+    r["wheel_friction_scale"] = {{"coulomb", coulomb}, {"viscous", viscous}};
+  }
+  if (d.beacon_noise_percent > 0.0) {
+    vehicle::Rng rng = stream(sc, v.id, Quantity::kBeaconNoise);
+    const double f = scale(rng, d.beacon_noise_percent);
+    p.beacon_sensor.stated_sigma_m_rad = p.beacon_sensor.sigma_m_rad;
+    p.beacon_sensor.sigma_m_rad *= f;
+    r["beacon_noise_scale"] = f;
+  }
+}
+
 nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
   const DispersionSpec& d = sc.dispersions;
   nlohmann::json r = nlohmann::json::object();
@@ -114,6 +153,7 @@ nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
     p.gyro.sigma_u_rad_s2 *= gyro;
     r["sensor_noise_scale"] = {{"sun", sun}, {"horizon", horizon}, {"star_tracker", star}, {"gyro", gyro}};
   }
+  disperse_sensors_and_wheels(sc, v, r);
   if (d.thruster_magnitude_percent > 0.0) {
     vehicle::Rng rng = stream(sc, v.id, Quantity::kThruster);
     const double f = scale(rng, d.thruster_magnitude_percent);
@@ -127,7 +167,8 @@ nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
 
 bool DispersionSpec::any() const {
   return inertia_percent > 0.0 || inertia_product_kg_m2 > 0.0 || initial_attitude_deg > 0.0 || initial_rate_deg_s > 0.0 ||
-         sensor_noise_percent > 0.0 || thruster_magnitude_percent > 0.0;
+         sensor_noise_percent > 0.0 || thruster_magnitude_percent > 0.0 || sensor_misalignment_deg > 0.0 ||
+         wheel_friction_percent > 0.0 || beacon_noise_percent > 0.0;
 }
 
 DispersionSpec read_dispersions(const TableReader& root) {
@@ -140,6 +181,9 @@ DispersionSpec read_dispersions(const TableReader& root) {
   d.initial_rate_deg_s = sigma(*t, "initial_rate_deg_s", 360.0);
   d.sensor_noise_percent = percent(*t, "sensor_noise_percent", 30.0);
   d.thruster_magnitude_percent = percent(*t, "thruster_magnitude_percent", 30.0);
+  d.sensor_misalignment_deg = sigma(*t, "sensor_misalignment_deg", 10.0);
+  d.wheel_friction_percent = percent(*t, "wheel_friction_percent", 30.0);
+  d.beacon_noise_percent = percent(*t, "beacon_noise_percent", 30.0);
   t->reject_unknown_keys();
   return d;
 }

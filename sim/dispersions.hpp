@@ -9,10 +9,14 @@
 //   initial_rate_deg_s = 0.5       # ω₀ + N(0, (0.5°/s)² I)
 //   sensor_noise_percent = 10      # σ of the Sun, horizon, star-tracker sensors and the gyro (σ_v, σ_u)
 //   thruster_magnitude_percent = 3 # T_max
+//   sensor_misalignment_deg = 0.1  # Sun and horizon sensor axes: δq(a) ⊗ q_sensor_body, a ~ N(0, σ² I)
+//   wheel_friction_percent = 10    # Coulomb M_c and viscous f (eq. 7), each its own factor
+//   beacon_noise_percent = 10      # σ_m of the LOS (beacon) sensor, eq. 57
 //
 // They disperse the TRUTH (the plant); the onboard models keep the nominal values: the MEKF and
 // the rate EKF their noise and inertia, the controller the nominal inertia
-// (VehicleSpec::onboard_inertia_kg_m2). Each quantity of each vehicle is drawn from its own stream
+// (VehicleSpec::onboard_inertia_kg_m2), the readings the nominal sensor mounting, the wheel driver
+// the nominal friction (PlantParams::driver_wheel), the LOS covariance the nominal σ_m. Each quantity of each vehicle is drawn from its own stream
 // (scenario seed, vehicle id, quantity), so adding a key does not move the others' draws and the
 // noise streams of vehicle/random.hpp are not touched. A scenario without the table is unchanged.
 #include <nlohmann/json.hpp>

@@ -136,6 +136,9 @@ struct DispersionSpec {
   double initial_rate_deg_s = 0.0;      // + σ g per axis on the true initial rate
   double sensor_noise_percent = 0.0;    // each sensor's noise σ × (1 + σ/100 g), one draw per sensor
   double thruster_magnitude_percent = 0.0;  // T_max × (1 + σ/100 g)
+  double sensor_misalignment_deg = 0.0;     // Sun and horizon sensor axes rotated by σ per axis (truth)
+  double wheel_friction_percent = 0.0;      // Coulomb and viscous friction × (1 + σ/100 g) each (truth)
+  double beacon_noise_percent = 0.0;        // the LOS sensor's σ_m × (1 + σ/100 g) (truth)
   bool any() const;
 };
 

@@ -99,7 +99,7 @@ BeaconReading BeaconSensor::measure(const Vec3& los_body, std::uint32_t target_v
   r.alpha = alpha + l11 * n1;
   r.beta = beta + l21 * n1 + l22 * n2;
   r.los_sensor = los_from_focal_plane(r.alpha, r.beta);
-  r.covariance = los_covariance(r.alpha, r.beta, p_.sigma_m_rad, p_.d);
+  r.covariance = los_covariance(r.alpha, r.beta, p_.stated_sigma_m_rad.value_or(p_.sigma_m_rad), p_.d);
   r.mounting = p_.heads[best].mounting;
   return r;
 }

@@ -28,6 +28,7 @@
 // normal is 54.7°) as the paper assumes. A beacon is imaged by the head that sees it closest to its
 // boresight (largest e_z); the reading carries that head's mounting.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -60,6 +61,9 @@ std::vector<BeaconHead> six_face_beacon_heads(double half_fov_rad);
 
 struct BeaconSensorParams {
   double sigma_m_rad = 1e-5;           // σ_m of eq. 57 (rad in the focal plane, focal length 1)
+  // σ_m the readings' Ω states (what the vehicle believes); empty: sigma_m_rad. A Monte-Carlo
+  // dispersion scales the true sigma_m_rad and keeps this one nominal.
+  std::optional<double> stated_sigma_m_rad;
   double d = 1.0;                      // d of eq. 57
   std::vector<BeaconHead> heads = six_face_beacon_heads(60.0 * 3.14159265358979323846 / 180.0);
 };

@@ -43,7 +43,7 @@ VehiclePlant::VehiclePlant(const PlantParams& params)
     : p_(checked(params)),
       dynamics_(p_.dynamics),
       wheel_model_(p_.dynamics.wheel),
-      driver_(p_.dynamics.wheel),
+      driver_(p_.driver_wheel.value_or(p_.dynamics.wheel)),
       thrusters_(p_.thrusters, p_.dynamics.period_s),
       sun_(p_.sun_sensor, stream(p_, NoiseStream::kSunSensor)),
       horizon_(p_.horizon_sensor, stream(p_, NoiseStream::kHorizonSensor)),

@@ -23,6 +23,7 @@
 // torque m × B uses the same true field in body axes at tick k and is held over Ts.
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "environment/constants.hpp"
@@ -54,6 +55,9 @@ struct PlantParams {
   std::uint64_t scenario_seed = 0;
   std::uint32_t vehicle_index = 0;
   DynamicsParams dynamics;            // inertia, wheel axes + Table 1, disturbances, gravity, Ts, substeps
+  // The wheel the onboard WheelDriver compensates (friction, eq. 5–7); empty: dynamics.wheel. A
+  // Monte-Carlo dispersion of the true friction keeps the nominal wheel here.
+  std::optional<ReactionWheelParams> driver_wheel;
   ThrusterParams thrusters;           // Table 2
   SensorSuite sensors;
   SunSensorParams sun_sensor;         // Table 3 defaults

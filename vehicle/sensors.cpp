@@ -37,6 +37,11 @@ DirectionAngles wrapped(DirectionAngles m) {
   return m;
 }
 
+// q̄_sensor_body of the sensor's actual axes: the stated mounting, or δq̄ ⊗ it when misaligned.
+Quaternion actual_axes(const Mounting& stated, const std::optional<Quaternion>& misalignment) {
+  return misalignment ? compose(*misalignment, stated.q_sensor_body) : stated.q_sensor_body;
+}
+
 // Angles of a unit direction in sensor axes with additive noise (n_az, n_el), eq. 1.
 VectorReading angle_reading(const Vec3& e_sensor, bool has_data, double cos_half_fov, double n_az, double n_el,
                             double sigma_rad, const Mounting& mounting) {
@@ -73,7 +78,7 @@ SunSensor::SunSensor(const SunSensorParams& params, Rng rng) : p_(params), rng_(
 VectorReading SunSensor::measure(const Quaternion& q_body_eci, const Vec3& sun_direction_eci, bool illuminated) {
   const double n_az = rng_.gaussian(p_.sigma_rad);
   const double n_el = rng_.gaussian(p_.sigma_rad);
-  const Vec3 e = attitude_matrix(compose(p_.mounting.q_sensor_body, q_body_eci)) * sun_direction_eci.normalized();
+  const Vec3 e = attitude_matrix(compose(actual_axes(p_.mounting, p_.misalignment), q_body_eci)) * sun_direction_eci.normalized();
   return angle_reading(e, illuminated, cos_half_fov_, n_az, n_el, p_.sigma_rad, p_.mounting);
 }
 
@@ -92,7 +97,7 @@ VectorReading HorizonSensor::measure(const Quaternion& q_body_eci, const Vec3& r
   const double n_az = rng_.gaussian(sigma);
   const double n_el = rng_.gaussian(sigma);
   const Vec3 nadir_eci = -r_eci_m.normalized();
-  const Vec3 e = attitude_matrix(compose(p_.mounting.q_sensor_body, q_body_eci)) * nadir_eci;
+  const Vec3 e = attitude_matrix(compose(actual_axes(p_.mounting, p_.misalignment), q_body_eci)) * nadir_eci;
   return angle_reading(e, true, cos_half_fov_, n_az, n_el, sigma, p_.mounting);
 }
 

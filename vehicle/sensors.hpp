@@ -8,6 +8,8 @@
 // Mounting: A(q_sensor_body) maps body components to sensor components; e_sensor = A(q_sb) A(q) v.
 // Field of view: a cone of half angle half_fov_rad about the sensor +z axis (elevation +90°);
 // the default π is the whole sphere (the paper assumes the sensors always see their target).
+#include <optional>
+
 #include "environment/constants.hpp"
 #include "vehicle/attitude.hpp"
 #include "vehicle/measurements.hpp"
@@ -25,6 +27,9 @@ struct SunSensorParams {
   double sigma_rad = 0.1 * environment::kDegToRad;  // σ_ss per angle (Table 3)
   double half_fov_rad = environment::kPi;           // whole sphere
   Mounting mounting;
+  // The truth only (a Monte-Carlo dispersion): the sensor's actual axes are δq̄ ⊗ q̄_sensor_body
+  // while its readings state `mounting`, so the vehicle converts them with the wrong mounting.
+  std::optional<Quaternion> misalignment;
   ShadowModel shadow = ShadowModel::kCylindrical;
   double min_sun_fraction = 0.5;                    // kConical only
   double albedo = 0.0;                              // Earth's mean albedo (0: off; ≈ 0.3), earth_albedo_ratio
@@ -68,6 +73,7 @@ struct HorizonSensorParams {
   double rate_coefficient_s = 0.1 * environment::kDegToRad;  // k of σ_HS,2 = k ‖ω‖ (§II), see above
   double half_fov_rad = environment::kPi;  // whole sphere
   Mounting mounting;
+  std::optional<Quaternion> misalignment;  // as SunSensorParams::misalignment
 };
 
 class HorizonSensor {

@@ -109,12 +109,52 @@ TEST(Dispersions, DrawsHaveTheStatedSpread) {
   expect_spread(thrust, 3.0);
 }
 
+TEST(Dispersions, MisalignmentFrictionAndBeaconNoiseDisperseTheTruthOnly) {
+  // GIVEN misalignments of 0.1°, wheel friction ±10 %, beacon noise ±10 % over 4000 seeds
+  const Scenario sc = with("sensor_misalignment_deg = 0.1\nwheel_friction_percent = 10\nbeacon_noise_percent = 10\n");
+  const VehicleSpec& nominal = sc.vehicle(1);
+  std::vector<double> sun_y, horizon_z, coulomb, viscous, beacon;
+  for (std::uint64_t seed = 0; seed < 4000; ++seed) {
+    nlohmann::json r;
+    const Scenario d = disperse(seeded(sc, seed), r);
+    const vehicle::PlantParams& p = d.vehicle(1).plant;
+    // THEN the truth carries the drawn rotation / factor, recorded as used ...
+    const vehicle::Vec3 a = vehicle::rotation_vector(*p.sun_sensor.misalignment) / environment::kDegToRad;
+    sun_y.push_back(a.y());
+    // (a round trip through the quaternion: rounding of ~1e-16 relative, far below 1e-12°)
+    EXPECT_NEAR(r["1"]["sensor_misalignment_deg"]["sun"][1].get<double>(), a.y(), 1e-12) << "the record is the draw";
+    horizon_z.push_back(vehicle::rotation_vector(*p.horizon_sensor.misalignment).z() / environment::kDegToRad);
+    coulomb.push_back(100.0 * (p.dynamics.wheel.coulomb_friction_nm / nominal.plant.dynamics.wheel.coulomb_friction_nm - 1.0));
+    viscous.push_back(100.0 * (p.dynamics.wheel.viscous_friction_nm_s_rad / nominal.plant.dynamics.wheel.viscous_friction_nm_s_rad - 1.0));
+    beacon.push_back(100.0 * (p.beacon_sensor.sigma_m_rad / nominal.plant.beacon_sensor.sigma_m_rad - 1.0));
+    EXPECT_EQ(r["1"]["beacon_noise_scale"].get<double>() * nominal.plant.beacon_sensor.sigma_m_rad, p.beacon_sensor.sigma_m_rad);
+    // ... and what the vehicle believes stays nominal
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(p.sun_sensor.mounting.q_sensor_body[i], nominal.plant.sun_sensor.mounting.q_sensor_body[i]);
+    EXPECT_EQ(p.driver_wheel->coulomb_friction_nm, nominal.plant.dynamics.wheel.coulomb_friction_nm);
+    EXPECT_EQ(p.driver_wheel->viscous_friction_nm_s_rad, nominal.plant.dynamics.wheel.viscous_friction_nm_s_rad);
+    EXPECT_EQ(*p.beacon_sensor.stated_sigma_m_rad, nominal.plant.beacon_sensor.sigma_m_rad);
+  }
+  expect_spread(sun_y, 0.1);
+  expect_spread(horizon_z, 0.1);
+  expect_spread(coulomb, 10.0);
+  expect_spread(viscous, 10.0);
+  expect_spread(beacon, 10.0);
+  // Each quantity its own stream: adding the others leaves the misalignment draw where it was
+  nlohmann::json alone, all;
+  disperse(seeded(with("sensor_misalignment_deg = 0.1\n"), 3), alone);
+  disperse(seeded(sc, 3), all);
+  EXPECT_EQ(alone["1"]["sensor_misalignment_deg"], all["1"]["sensor_misalignment_deg"]);
+}
+
 TEST(Dispersions, UnknownIllTypedAndOutOfRangeKeysAreErrors) {
   EXPECT_EQ(error_of("inertia_percnt = 5\n"),
             "d.toml:7: dispersions.inertia_percnt: unknown key (did you mean inertia_percent? See scenarios/README.md for the format)");
   EXPECT_EQ(error_of("inertia_percent = \"5\"\n"), "d.toml:7: dispersions.inertia_percent: must be a number, got a string");
   EXPECT_EQ(error_of("inertia_percent = -1\n"), "d.toml:7: dispersions.inertia_percent: must be in [0, 30] (1 sigma, %)");
   EXPECT_EQ(error_of("sensor_noise_percent = 31\n").rfind("d.toml:7: dispersions.sensor_noise_percent: must be in [0, 30]", 0), 0u);
+  EXPECT_EQ(error_of("wheel_friction_percent = true\n"), "d.toml:7: dispersions.wheel_friction_percent: must be a number, got a boolean");
+  EXPECT_EQ(error_of("beacon_noise_percent = 40\n").rfind("d.toml:7: dispersions.beacon_noise_percent: must be in [0, 30]", 0), 0u);
+  EXPECT_EQ(error_of("sensor_misalignment_deg = 11\n").rfind("d.toml:7: dispersions.sensor_misalignment_deg: must be a 1-sigma value", 0), 0u);
 }
 
 }  // namespace

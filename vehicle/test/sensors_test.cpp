@@ -67,6 +67,33 @@ TEST(Sensors, SunSensorAngleNoiseHasTable3Sigma) {
               moments(d_el).std / kDeg);
 }
 
+TEST(Sensors, MisalignedSunAndHorizonSensorsStateTheNominalMountingAndReadTheRotatedAxes) {
+  // GIVEN noise-free sensors whose actual axes are δq̄ ⊗ mounting (δq̄: 0.5° about body y) at attitude q
+  const Quaternion dq = from_rotation_vector(Vec3(0.0, 0.5 * environment::kDegToRad, 0.0));
+  const Quaternion q = from_rotation_vector(Vec3(0.3, -0.2, 0.1));
+  SunSensorParams sp;
+  sp.sigma_rad = 0.0;
+  sp.misalignment = dq;
+  HorizonSensorParams hp;
+  hp.sigma_rad = 0.0;
+  hp.rate_coefficient_s = 0.0;
+  hp.misalignment = dq;
+  SunSensor sun(sp, Rng(1));
+  HorizonSensor horizon(hp, Rng(2));
+  const Vec3 s_eci = Vec3(1.0, 2.0, -0.5).normalized();
+  const Vec3 r_eci = Vec3(-7e6, 1e6, 2e5);
+  const VectorReading rs = sun.measure(q, s_eci, true);
+  const VectorReading rh = horizon.measure(q, r_eci, Vec3::Zero());
+  // THEN the readings state the nominal mounting (identity), and converted with it
+  // (body_direction) they are A(δq̄) A(q) v, not the true body direction A(q) v
+  EXPECT_EQ(rs.mounting.q_sensor_body[3], 1.0);
+  const Vec3 want_s = attitude_matrix(compose(dq, q)) * s_eci;
+  const Vec3 want_h = attitude_matrix(compose(dq, q)) * (-r_eci.normalized());
+  EXPECT_LT((body_direction(rs) - want_s).norm(), 1e-12);  // round-off of the angle round trip
+  EXPECT_LT((body_direction(rh) - want_h).norm(), 1e-12);
+  EXPECT_GT((body_direction(rs) - attitude_matrix(q) * s_eci).norm(), 1e-4) << "the misalignment is seen";
+}
+
 TEST(Sensors, SunSensorHasNoDataInShadowOrOutsideItsFieldOfView) {
   SunSensorParams p;
   p.half_fov_rad = 30.0 * kDeg;  // cone about sensor +z
