@@ -8,14 +8,13 @@ if(NOT pybind11_FOUND)
   message(STATUS "formsim Python module: pybind11 not found (scripts/setup installs pybind11-dev); not built")
   return()
 endif()
-pybind11_add_module(_formsim MODULE formsim_module.cpp)
+# formsim.env: `formsim env`'s own code (apps/formsim/env_command.cpp) compiled in, run in process.
+pybind11_add_module(_formsim MODULE formsim_module.cpp ${PROJECT_SOURCE_DIR}/apps/formsim/env_command.cpp)
 target_include_directories(_formsim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(_formsim PRIVATE formsim::sim formsim::environment nlohmann_json::nlohmann_json)
+target_link_libraries(_formsim PRIVATE formsim::sim formsim::environment nlohmann_json::nlohmann_json CLI11::CLI11)
 set_target_properties(_formsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/formsim)
 configure_file(formsim/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/formsim/__init__.py COPYONLY)
 configure_file(formsim/env.py ${CMAKE_CURRENT_BINARY_DIR}/formsim/env.py COPYONLY)
-# formsim.env runs the formsim executable: in the build tree this one (installed: formsim on PATH).
-file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/formsim/executable.txt CONTENT "$<TARGET_FILE:formsim>\n")
 # Installed beside Debian's own modules' path for /usr/local: <prefix>/lib/python3/dist-packages.
 install(TARGETS _formsim LIBRARY DESTINATION lib/python3/dist-packages/formsim)
 install(FILES formsim/__init__.py formsim/env.py DESTINATION lib/python3/dist-packages/formsim)

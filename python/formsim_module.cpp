@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "apps/formsim/env_command.hpp"
 #include "sim/dispersions.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/runner.hpp"
@@ -64,7 +65,20 @@ std::string run(const std::string& scenario, std::optional<std::uint64_t> seed, 
 }  // namespace
 
 PYBIND11_MODULE(_formsim, m) {
-  m.doc() = "formsim C++ core (use the formsim package: formsim.run, formsim.load; formsim.env runs `formsim env`)";
+  m.doc() = "formsim C++ core (use the formsim package: formsim.run, formsim.load, formsim.env)";
   m.def("run", &run, py::arg("scenario"), py::arg("seed"), py::arg("overrides"), py::arg("monte_carlo"), py::arg("jobs"),
         py::arg("out_dir"));
+  // `formsim env ARGS…` in process: the text the CLI prints (bad input: ValueError, its message).
+  m.def(
+      "env",
+      [](const std::vector<std::string>& args) {
+        try {
+          return formsim::app::run_env_command(args);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        } catch (const std::out_of_range& e) {
+          throw py::value_error(e.what());
+        }
+      },
+      py::arg("args"));
 }

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -172,12 +173,15 @@ void write_json(const json& j, std::ostream& out) {
 }
 
 // One JSON object on stdout, or the readable form.
+// Where the commands print: stdout, or run_env_command's buffer while it runs.
+std::ostream* g_out = &std::cout;
+
 void emit(const json& j, bool text) {
   if (text) {
-    print_text(j, 0, std::cout);
+    print_text(j, 0, *g_out);
   } else {
-    write_json(j, std::cout);
-    std::cout << "\n";
+    write_json(j, *g_out);
+    *g_out << "\n";
   }
 }
 
@@ -771,6 +775,25 @@ void add_env_command(CLI::App& app) {
   add_igrf(env_cmd);
   add_eclipse(env_cmd);
   add_orbit(env_cmd);
+}
+
+std::string run_env_command(const std::vector<std::string>& args) {
+  CLI::App app("formsim");
+  add_env_command(app);
+  std::ostringstream out;
+  struct Restore {
+    ~Restore() { g_out = &std::cout; }
+  } restore;
+  g_out = &out;
+  std::vector<std::string> reversed = {"env"};  // CLI11 takes the arguments last first
+  reversed.insert(reversed.end(), args.begin(), args.end());
+  std::reverse(reversed.begin(), reversed.end());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument(std::string(e.what()).empty() ? e.get_name() : e.what());
+  }
+  return out.str();
 }
 
 }  // namespace formsim::app

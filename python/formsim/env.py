@@ -1,52 +1,39 @@
 """formsim.env: the space-environment toolbox, i.e. `formsim env <command>` with keyword
 arguments as options (utc="...", model="almanac", lat=45 -> --utc ... --model almanac --lat 45),
-returning its JSON as a dict. The same executable and code as the CLI, so the same numbers.
+returning its JSON as a dict. The CLI's own code (apps/formsim/env_command.cpp) runs inside the
+_formsim extension, so the numbers are the CLI's, bit for bit, without starting a process.
 
     formsim.env.time(utc="2022-03-24T12:02:00")
     formsim.env.sun(utc="2006-04-02T00:00:00", model="almanac", frame="mod")
     formsim.env.moon(utc="2006-04-02T00:00:00")
     formsim.env.igrf(year=2025.5, lat=45, lon=-75, height_km=400)
-    formsim.env.eclipse(...)          # see `formsim env eclipse --help`
+    formsim.env.eclipse(utc="2024-03-20T12:00:00", r_eci_km=[-7000, 0, 0])  # see `formsim env eclipse --help`
 """
 import json
-import os
-import shutil
-import subprocess
+
+from . import _formsim
 
 __all__ = ["command", "time", "site", "sun", "sun_altaz", "sunrise", "moon", "igrf", "eclipse", "orbit"]
 
 
-def _executable():
-    if os.environ.get("FORMSIM_EXECUTABLE"):
-        return os.environ["FORMSIM_EXECUTABLE"]
-    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "executable.txt")
-    if os.path.isfile(here):  # the build tree: the formsim built with this module
-        with open(here) as f:
-            path = f.read().strip()
-        if os.path.isfile(path):
-            return path
-    found = shutil.which("formsim")
-    if not found:
-        raise RuntimeError("formsim.env: no formsim executable (set FORMSIM_EXECUTABLE or put formsim on PATH)")
-    return found
+def _number(v):
+    return repr(v) if isinstance(v, float) else str(v)
 
 
 def command(name, **options):
-    """`formsim env NAME --key value ...` as a dict; a bad option raises ValueError with its message."""
-    args = [_executable(), "env", name]
+    """`formsim env NAME --key value ...` as a dict; a bad option raises ValueError with its message.
+    A list or tuple value is one comma-separated option (--r-eci-km=X,Y,Z), as the CLI takes it."""
+    args = [name]
     for key, value in options.items():
         flag = "--" + key.replace("_", "-")
         if isinstance(value, bool):
             if value:
                 args.append(flag)
         elif isinstance(value, (list, tuple)):
-            args += [flag] + [repr(v) if isinstance(v, float) else str(v) for v in value]
+            args.append(flag + "=" + ",".join(_number(v) for v in value))
         else:
-            args += [flag, repr(value) if isinstance(value, float) else str(value)]
-    p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise ValueError(p.stderr.strip())
-    return json.loads(p.stdout)
+            args.append(flag + "=" + _number(value))
+    return json.loads(_formsim.env(args))
 
 
 def time(**options): return command("time", **options)

@@ -66,18 +66,39 @@ try:
 except ValueError as e:
     check("no such scenario file" in str(e), "ValueError for a missing file")
 
-# env: the CLI's JSON (Nguyen §4.2 almanac Sun; Vallado's worked example ≈ [0.977195, 0.192444, 0.083431]).
+# env: the CLI's code in process, so the CLI's JSON bit for bit (floats compared exactly) for
+# every toolbox command; Nguyen §4.2 almanac Sun against Vallado's worked example ≈ [0.977195,
+# 0.192444, 0.083431] (DESIGN.md seed errata) as an independent figure.
+def cli_env(*args):
+    return json.loads(subprocess.run([exe, "env"] + list(args), capture_output=True, text=True, check=True).stdout)
+
+
 s = formsim.env.sun(utc="2006-04-02T00:00:00", model="almanac", frame="mod")
-cli_sun = json.loads(subprocess.run([exe, "env", "sun", "--utc", "2006-04-02T00:00:00", "--model", "almanac", "--frame", "mod"],
-                                    capture_output=True, text=True, check=True).stdout)
-check(s == cli_sun and abs(s["unit"][0] - 0.977195) < 1e-3, "env.sun == formsim env sun")
-t = formsim.env.time(utc="2022-03-24T12:02:00")
-check(isinstance(t, dict) and len(t) > 0, "env.time returns a dict")
-try:
-    formsim.env.igrf(year=1800, lat=0, lon=0, height_km=0)
-    check(False, "env.igrf out of range raises")
-except ValueError:
-    check(True, "env.igrf out of range raises ValueError")
+check(s == cli_env("sun", "--utc", "2006-04-02T00:00:00", "--model", "almanac", "--frame", "mod")
+      and abs(s["unit"][0] - 0.977195) < 1e-3, "env.sun == formsim env sun")
+cases = [
+    ("sun (precise)", formsim.env.sun(utc="2024-06-21T12:00:00"), ["sun", "--utc", "2024-06-21T12:00:00"]),
+    ("moon", formsim.env.moon(utc="2006-04-02T00:00:00"), ["moon", "--utc", "2006-04-02T00:00:00"]),
+    ("moon (almanac)", formsim.env.moon(utc="2006-04-02T00:00:00", model="almanac"),
+     ["moon", "--utc", "2006-04-02T00:00:00", "--model", "almanac"]),
+    ("igrf", formsim.env.igrf(year=2025.5, lat=45, lon=-75.5, height_km=400),
+     ["igrf", "--year", "2025.5", "--lat", "45", "--lon", "-75.5", "--height-km", "400"]),
+    ("time", formsim.env.time(utc="2022-03-24T12:02:00", dut1=-0.1),
+     ["time", "--utc", "2022-03-24T12:02:00", "--dut1", "-0.1"]),
+    ("eclipse", formsim.env.eclipse(utc="2022-03-20T12:00:00", r_eci_km=[-7000, 0, 0]),
+     ["eclipse", "--utc", "2022-03-20T12:00:00", "--r-eci-km=-7000,0,0"]),
+]
+for name, py, args in cases:
+    check(py == cli_env(*args), "env.%s == formsim env %s" % (name, " ".join(args)))
+check(formsim.env.eclipse(utc="2022-03-20T12:00:00", r_eci_km=[-7000, 0, 0])["in_shadow"] in (True, False), "env.eclipse has in_shadow")
+for bad, call in (("igrf year 1800", lambda: formsim.env.igrf(year=1800, lat=0, lon=0, height_km=0)),
+                  ("sun without utc", lambda: formsim.env.sun()),
+                  ("unknown option", lambda: formsim.env.moon(utc="2006-04-02T00:00:00", colour="red"))):
+    try:
+        call()
+        check(False, "env: ValueError for " + bad)
+    except ValueError as e:
+        check(len(str(e)) > 0, "env: ValueError for %s: %s" % (bad, str(e).splitlines()[0]))
 
 print("%d failure(s)" % len(failures))
 sys.exit(1 if failures else 0)
