@@ -28,6 +28,7 @@ enum class Quantity : std::uint32_t {
   kHorizonMisalignment,
   kWheelFriction,
   kBeaconNoise,
+  kFormationOffset,
 };
 
 vehicle::Rng stream(const Scenario& sc, VehicleId id, Quantity q) {
@@ -113,6 +114,12 @@ void disperse_sensors_and_wheels(const Scenario& sc, VehicleSpec& v, nlohmann::j
     p.beacon_sensor.sigma_m_rad *= f;
     r["beacon_noise_scale"] = f;
   }
+  if (d.formation_offset_m > 0.0) {  // where the vehicle starts in the formation (its beacon, LOS)
+    vehicle::Rng rng = stream(sc, v.id, Quantity::kFormationOffset);
+    const Vec3 dr = gaussian3(rng, d.formation_offset_m);
+    p.initial_state.r_eci_m += dr;
+    r["formation_offset_m"] = {dr.x(), dr.y(), dr.z()};
+  }
 }
 
 nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
@@ -168,7 +175,7 @@ nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
 bool DispersionSpec::any() const {
   return inertia_percent > 0.0 || inertia_product_kg_m2 > 0.0 || initial_attitude_deg > 0.0 || initial_rate_deg_s > 0.0 ||
          sensor_noise_percent > 0.0 || thruster_magnitude_percent > 0.0 || sensor_misalignment_deg > 0.0 ||
-         wheel_friction_percent > 0.0 || beacon_noise_percent > 0.0;
+         wheel_friction_percent > 0.0 || beacon_noise_percent > 0.0 || formation_offset_m > 0.0;
 }
 
 DispersionSpec read_dispersions(const TableReader& root) {
@@ -184,6 +191,7 @@ DispersionSpec read_dispersions(const TableReader& root) {
   d.sensor_misalignment_deg = sigma(*t, "sensor_misalignment_deg", 10.0);
   d.wheel_friction_percent = percent(*t, "wheel_friction_percent", 30.0);
   d.beacon_noise_percent = percent(*t, "beacon_noise_percent", 30.0);
+  d.formation_offset_m = sigma(*t, "formation_offset_m", 1e4);
   t->reject_unknown_keys();
   return d;
 }

@@ -12,6 +12,7 @@
 //   sensor_misalignment_deg = 0.1  # Sun and horizon sensor axes: δq(a) ⊗ q_sensor_body, a ~ N(0, σ² I)
 //   wheel_friction_percent = 10    # Coulomb M_c and viscous f (eq. 7), each its own factor
 //   beacon_noise_percent = 10      # σ_m of the LOS (beacon) sensor, eq. 57
+//   formation_offset_m = 2         # initial position r_eci + N(0, (2 m)² I), velocity kept
 //
 // They disperse the TRUTH (the plant); the onboard models keep the nominal values: the MEKF and
 // the rate EKF their noise and inertia, the controller the nominal inertia

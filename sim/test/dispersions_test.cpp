@@ -109,11 +109,12 @@ TEST(Dispersions, DrawsHaveTheStatedSpread) {
   expect_spread(thrust, 3.0);
 }
 
-TEST(Dispersions, MisalignmentFrictionAndBeaconNoiseDisperseTheTruthOnly) {
-  // GIVEN misalignments of 0.1°, wheel friction ±10 %, beacon noise ±10 % over 4000 seeds
-  const Scenario sc = with("sensor_misalignment_deg = 0.1\nwheel_friction_percent = 10\nbeacon_noise_percent = 10\n");
+TEST(Dispersions, MisalignmentFrictionBeaconNoiseAndFormationOffsetDisperseTheTruthOnly) {
+  // GIVEN misalignments of 0.1°, wheel friction ±10 %, beacon noise ±10 %, offsets of 2 m, 4000 seeds
+  const Scenario sc = with("sensor_misalignment_deg = 0.1\nwheel_friction_percent = 10\nbeacon_noise_percent = 10\n"
+                           "formation_offset_m = 2\n");
   const VehicleSpec& nominal = sc.vehicle(1);
-  std::vector<double> sun_y, horizon_z, coulomb, viscous, beacon;
+  std::vector<double> sun_y, horizon_z, coulomb, viscous, beacon, offset_x;
   for (std::uint64_t seed = 0; seed < 4000; ++seed) {
     nlohmann::json r;
     const Scenario d = disperse(seeded(sc, seed), r);
@@ -128,6 +129,8 @@ TEST(Dispersions, MisalignmentFrictionAndBeaconNoiseDisperseTheTruthOnly) {
     viscous.push_back(100.0 * (p.dynamics.wheel.viscous_friction_nm_s_rad / nominal.plant.dynamics.wheel.viscous_friction_nm_s_rad - 1.0));
     beacon.push_back(100.0 * (p.beacon_sensor.sigma_m_rad / nominal.plant.beacon_sensor.sigma_m_rad - 1.0));
     EXPECT_EQ(r["1"]["beacon_noise_scale"].get<double>() * nominal.plant.beacon_sensor.sigma_m_rad, p.beacon_sensor.sigma_m_rad);
+    offset_x.push_back(p.initial_state.r_eci_m.x() - nominal.plant.initial_state.r_eci_m.x());
+    EXPECT_EQ(p.initial_state.v_eci_m_s, nominal.plant.initial_state.v_eci_m_s);
     // ... and what the vehicle believes stays nominal
     for (int i = 0; i < 4; ++i) EXPECT_EQ(p.sun_sensor.mounting.q_sensor_body[i], nominal.plant.sun_sensor.mounting.q_sensor_body[i]);
     EXPECT_EQ(p.driver_wheel->coulomb_friction_nm, nominal.plant.dynamics.wheel.coulomb_friction_nm);
@@ -139,6 +142,7 @@ TEST(Dispersions, MisalignmentFrictionAndBeaconNoiseDisperseTheTruthOnly) {
   expect_spread(coulomb, 10.0);
   expect_spread(viscous, 10.0);
   expect_spread(beacon, 10.0);
+  expect_spread(offset_x, 2.0);
   // Each quantity its own stream: adding the others leaves the misalignment draw where it was
   nlohmann::json alone, all;
   disperse(seeded(with("sensor_misalignment_deg = 0.1\n"), 3), alone);
