@@ -204,8 +204,10 @@ class VehicleFigures {
     if (spec.orbit_telemetry) {
       const double period_s = initial_period_s(spec);
       for (VehicleId o : spec.separation_to) {
-        separations_.push_back({file_.index("separation_" + std::to_string(o) + "_m")});
-        separations_.back().period_s = period_s;
+        Separation sep;
+        sep.column = file_.index("separation_" + std::to_string(o) + "_m");
+        sep.period_s = period_s;
+        separations_.push_back(sep);
       }
     }
     if (spec.plant.magnetorquers) magnetic_.emplace(file_, spec);
