@@ -3,11 +3,17 @@
 
 usage: plot_run.py OUT_DIR
 
+A Monte-Carlo (or sweep) output, OUT_DIR/seed-*/telemetry (OUT_DIR/<value>/seed-*/ for a sweep),
+gets overlays instead: OUT_DIR/plots/monte-carlo-*.png, every seed's trace thin with the 5/50/95 %
+envelope over the seeds, per vehicle (estimation, pointing, rate-estimation error) and for
+formations the max pairwise angle.
+
 Reads OUT_DIR/telemetry/vehicle-<id>.csv (and OUT_DIR/telemetry/formation.csv when present) and
 writes PNG files to OUT_DIR/plots/: estimation error, pointing error, rate-estimation error (with
 the raw gyro error dashed), per vehicle the wheel speeds and torques, thruster torques and gyro
-drift (estimate and truth), and for formations the pairwise angles, relative-attitude errors and
-target errors. Column names: scenarios/README.md ("Output"). Log axes for errors and pairwise angles (values
+drift (estimate and truth), per MEKF vehicle the estimation error of each axis inside the filter's
+±3σ envelope (from att_sigma_*/drift_sigma_*), and for formations the pairwise angles,
+relative-attitude errors and target errors. Column names: scenarios/README.md ("Output"). Log axes for errors and pairwise angles (values
 <= 0 are not drawn: no floor), coordinator phase changes marked, series decimated to about
 MAX_POINTS points keeping each bucket's largest magnitude (a 6000 s run plots fast, in little memory).
 """
@@ -26,13 +32,22 @@ import numpy as np  # noqa: E402
 MAX_POINTS = 4000  # per series: a 6000 s run at 10 Hz is 60 000 rows
 
 
-def read(path, max_points=MAX_POINTS):
-    """The columns of a telemetry CSV (NumPy's C reader), decimated to at most about max_points
-    rows: each kept point is the row-bucket's value of largest magnitude (so error peaks and
-    saturations stay visible), its time the bucket's first."""
+# Columns the plots draw (or derive from): the others are not parsed (a third of the time of a read).
+PLOTTED = ("t_s", "q_true_", "q_est_", "drift_", "wheel_", "thruster_", "att_est_error_deg", "pointing_error_deg",
+           "rate_est_error_deg_s", "gyro_error_deg_s", "att_sigma_", "srp_", "drag_", "dipole_", "angle_",
+           "relerr_", "max_pairwise", "target_error_")
+
+
+def read(path, max_points=MAX_POINTS, keep=PLOTTED):
+    """The columns of a telemetry CSV whose names start with one of `keep` (NumPy's C reader),
+    decimated to at most about max_points rows: each kept point is the row-bucket's value of largest
+    magnitude (so error peaks and saturations stay visible), its time the bucket's first."""
     with open(path, newline="") as f:
         header = next(csv.reader(f))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    use = [i for i, c in enumerate(header) if c.startswith(keep)]
+    header = [header[i] for i in use]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=use)
+    header, data = with_estimation_errors(header, data)  # before decimation: a row's quaternions together
     n = data.shape[0]
     stride = max(1, -(-n // max_points))
     if stride > 1:
@@ -43,6 +58,62 @@ def read(path, max_points=MAX_POINTS):
         pick[:, 0] = head[:, 0, 0]  # t_s: the bucket's first time
         data = np.vstack([pick, data[m:]]) if m < n else pick
     return header, {name: data[:, i] for i, name in enumerate(header)}
+
+
+def compose(p, q):
+    """p ⊗ q row by row, vector part first, A(p ⊗ q) = A(p) A(q) (Shuster; sim/ and DESIGN.md)."""
+    pv, p4, qv, q4 = p[:, :3], p[:, 3:], q[:, :3], q[:, 3:]
+    return np.hstack([p4 * qv + q4 * pv - np.cross(pv, qv), p4 * q4 - np.sum(pv * qv, axis=1, keepdims=True)])
+
+
+def with_estimation_errors(header, data):
+    """Appends att_err_{x,y,z}_deg, the MEKF's error vector a (body axes) of q_true = δq(a) ⊗ q_est,
+    δq(a) = [a/2, 1]/‖·‖, so a = 2 δq_v/δq_4 with δq = q_true ⊗ q_est⁻¹; and drift_err_{x,y,z}_rad_s
+    = drift_est − drift_true. These are what att_sigma_* and drift_sigma_* are the 1σ of."""
+    if not all(f"q_{w}_{i}" in header for w in ("true", "est") for i in range(1, 5)):
+        return header, data
+    col = {n: i for i, n in enumerate(header)}
+    qt = data[:, [col[f"q_true_{i}"] for i in range(1, 5)]]
+    qe = data[:, [col[f"q_est_{i}"] for i in range(1, 5)]] * np.array([-1.0, -1.0, -1.0, 1.0])
+    d = compose(qt, qe)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.degrees(2.0 * d[:, :3] / d[:, 3:])
+    extra, names = [a], [f"att_err_{x}_deg" for x in "xyz"]
+    if all(f"drift_{w}_{x}_rad_s" in header for w in ("est", "true") for x in "xyz"):
+        extra.append(np.column_stack([data[:, col[f"drift_est_{x}_rad_s"]] - data[:, col[f"drift_true_{x}_rad_s"]]
+                                      for x in "xyz"]))
+        names += [f"drift_err_{x}_rad_s" for x in "xyz"]
+    return header + names, np.hstack([data] + extra)
+
+
+def sigma_envelopes(plots, vid, cols):
+    """Per axis the MEKF's estimation error with its ±3σ envelope (att_sigma_*, drift_sigma_*), for a
+    vehicle whose MEKF ran; a symmetric-log axis, linear within the smallest 3σ: the error spans
+    decades between a large initial error and the steady state."""
+    groups = [("att_err_{}_deg", "att_sigma_{}_deg", "attitude error a [deg]", "a: q_true = δq(a) ⊗ q_est"),
+              ("drift_err_{}_rad_s", "drift_sigma_{}_rad_s", "drift error [rad/s]", "estimate − truth")]
+    groups = [g for g in groups if all(g[0].format(x) in cols and g[1].format(x) in cols for x in "xyz")
+              and np.any(np.isfinite(cols[g[1].format("x")]))]
+    if not groups:
+        return
+    fig, axes = plt.subplots(3, len(groups), figsize=(5.5 * len(groups), 7), squeeze=False, sharex=True)
+    t = cols["t_s"]
+    for j, (err, sig, label, what) in enumerate(groups):
+        for i, x in enumerate("xyz"):
+            ax = axes[i][j]
+            s3 = 3.0 * np.abs(cols[sig.format(x)])
+            ax.fill_between(t, -s3, s3, color="C0", alpha=0.25, lw=0, label="±3σ (filter covariance)")
+            ax.plot(t, cols[err.format(x)], lw=0.7, color="k", label=f"error ({what})")
+            floor = np.nanmin(s3[s3 > 0]) if np.any(s3 > 0) else 1.0
+            ax.set_yscale("symlog", linthresh=floor)
+            ax.set_ylabel(f"{label}, body {x}", fontsize=8)
+            ax.grid(True, alpha=0.3)
+        axes[0][j].legend(fontsize=7, loc="upper right")
+        axes[-1][j].set_xlabel("time [s]")
+    fig.suptitle(f"vehicle {vid}: MEKF estimation error and its ±3σ", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(plots, f"vehicle-{vid}-estimation-3sigma.png"), dpi=110)
+    plt.close(fig)
 
 
 def readable(column):
@@ -97,12 +168,77 @@ def plot_columns(ax, t, cols, names, labels=None, log=False):
         ax.legend(fontsize=7)
 
 
+MC_METRICS = (("att_est_error_deg", "attitude estimation error [deg]"), ("pointing_error_deg", "pointing error to target [deg]"),
+              ("rate_est_error_deg_s", "rate estimation error [deg/s]"))
+MC_POINTS = 600  # per seed and series: 64 seeds x 3 vehicles stay small
+
+
+def monte_carlo_runs(out):
+    """The seed folders of a Monte-Carlo (or sweep) output: {group: [seed folder, ...]}, a group per
+    folder that holds seed-*/telemetry (OUT itself, or each sweep value's folder under it)."""
+    groups = {}
+    for root in [out] + sorted(glob.glob(os.path.join(out, "*", ""))):
+        seeds = sorted(glob.glob(os.path.join(root, "seed-*", "telemetry")), key=lambda p: int(p.split(os.sep)[-2][5:]))
+        if seeds:
+            groups[os.path.relpath(root, out)] = [os.path.dirname(p) for p in seeds]
+    return groups
+
+
+def monte_carlo_plots(out, groups):
+    """Per group, vehicle and metric: every seed's trace thin, and the 5/50/95 % envelope over the
+    seeds at each decimated point (each seed decimated on the same row buckets, its value the
+    bucket's largest magnitude, so the envelope is that of the per-bucket peaks); log axis."""
+    plots = os.path.join(out, "plots")
+    os.makedirs(plots, exist_ok=True)
+    for group, seeds in groups.items():
+        tag = "" if group == "." else group.replace(os.sep, "_") + "-"
+        traces = {}  # (file, column) -> (t, [values per seed])
+        for seed in seeds:
+            files = sorted(glob.glob(os.path.join(seed, "telemetry", "vehicle-*.csv")))
+            formation = os.path.join(seed, "telemetry", "formation.csv")
+            for path in files + ([formation] if os.path.exists(formation) else []):
+                name = os.path.basename(path)[:-4]
+                want = ("t_s",) + (("max_pairwise_angle_deg",) if name == "formation" else tuple(m for m, _ in MC_METRICS))
+                _, cols = read(path, MC_POINTS, keep=want)
+                for c in want[1:]:
+                    if c in cols and np.any(np.isfinite(cols[c])):
+                        t, runs = traces.setdefault((name, c), (cols["t_s"], []))
+                        if len(cols[c]) == len(t):  # a vehicle lost early in one seed: left out of the envelope
+                            runs.append(cols[c])
+        labels = dict(MC_METRICS, max_pairwise_angle_deg="max pairwise angle [deg]")
+        for (name, c), (t, runs) in sorted(traces.items()):
+            v = np.array(runs)
+            fig, ax = plt.subplots(figsize=(8, 4))
+            for r in v:
+                ax.plot(t, positive(r), lw=0.3, color="0.6", alpha=0.6)
+            with np.errstate(invalid="ignore"):
+                p5, p50, p95 = np.nanpercentile(np.where(v > 0, v, np.nan), [5, 50, 95], axis=0)
+            ax.fill_between(t, p5, p95, color="C0", alpha=0.3, lw=0, label="5–95 % of the seeds")
+            ax.plot(t, p50, color="C0", lw=1.2, label="median")
+            ax.plot([], [], lw=0.3, color="0.6", label=f"{len(v)} seeds")
+            ax.set_yscale("log")
+            ax.set_xlabel("time [s]")
+            who = "formation" if name == "formation" else "vehicle " + name[len("vehicle-"):]
+            ax.set_ylabel(labels[c])
+            ax.set_title(f"{who}{' (' + group + ')' if tag else ''}: Monte Carlo", fontsize=10)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+            fig.tight_layout()
+            fig.savefig(os.path.join(plots, f"monte-carlo-{tag}{name}-{c.replace('_deg_s', '').replace('_deg', '')}.png"), dpi=110)
+            plt.close(fig)
+    return 0
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
         return 2
     out = sys.argv[1]
     tel = os.path.join(out, "telemetry")
+    if not os.path.isdir(tel):
+        groups = monte_carlo_runs(out)
+        if groups:
+            return monte_carlo_plots(out, groups)
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
     vehicles = sorted(glob.glob(os.path.join(tel, "vehicle-*.csv")))
@@ -173,6 +309,9 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-actuators.png"), dpi=110)
         plt.close(fig)
+
+    for vid, cols in data.items():
+        sigma_envelopes(plots, vid, cols)
 
     for vid, cols in data.items():  # opt-in [vehicle.disturbances]: |τ| of each environment torque
         torques = [c for c in ("srp_torque_nm", "drag_torque_nm", "dipole_torque_nm") if c in cols]
