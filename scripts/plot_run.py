@@ -133,6 +133,25 @@ def positive(values):
     return np.where(v > 0.0, v, np.nan)
 
 
+def robust_log_bottom(ax, series):
+    """A log axis starts at the data's 0.5th percentile / 2 when a few samples lie more than a decade
+    below it (e.g. a pointing error of 1e-14 deg on the first tick, where the target is the initial
+    attitude): thousands of samples would otherwise be squeezed into the top of the axis. The samples
+    left below are counted in a note on the axes, not hidden."""
+    v = np.concatenate([np.asarray(x, dtype=float).ravel() for x in series]) if series else np.array([])
+    v = v[np.isfinite(v) & (v > 0.0)]
+    if v.size < 100:
+        return
+    lo = np.percentile(v, 0.5)
+    if v.min() >= lo / 10.0:
+        return
+    bottom = lo / 2.0
+    below = int(np.count_nonzero(v < bottom))
+    ax.set_ylim(bottom=bottom)
+    ax.text(0.01, 0.01, f"{below} sample{'s' if below != 1 else ''} below the axis (down to {v.min():.1e})",
+            transform=ax.transAxes, fontsize=7, color="0.3", va="bottom")
+
+
 def phase_changes(tel):
     """Times at which the coordinator's phase changes (formations), for event marks."""
     path = os.path.join(tel, "coordinator.csv")
@@ -163,6 +182,7 @@ def plot_columns(ax, t, cols, names, labels=None, log=False):
         ax.plot(t, positive(cols[n]) if log else cols[n], lw=0.8, label=(labels[i] if labels else n))
     if log:
         ax.set_yscale("log")
+        robust_log_bottom(ax, [cols[n] for n in names])
     ax.grid(True, alpha=0.3)
     if len(names) > 1:
         ax.legend(fontsize=7)
@@ -259,9 +279,11 @@ def main():
     ]
     for name, column, ylabel, log, dashed in figures:
         fig, ax = plt.subplots(figsize=(8, 4))
+        drawn = []
         for vid, cols in data.items():
             if column in cols:
                 values = positive(cols[column]) if log else cols[column]
+                drawn.append(values)
                 line, = ax.plot(cols["t_s"], values, lw=0.8, label=f"vehicle {vid}")
                 if dashed and dashed in cols:
                     ref = positive(cols[dashed]) if log else cols[dashed]
@@ -270,6 +292,7 @@ def main():
         ax.set_ylabel(ylabel)
         if log:
             ax.set_yscale("log")
+            robust_log_bottom(ax, drawn)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
         fig.tight_layout()
