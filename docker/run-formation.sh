@@ -92,7 +92,8 @@ else
   fi
   grep -q "resumed at tick" "$out/compose.log" || { echo "run-formation: $kill_service did not resume from its journal" >&2; exit 1; }
   grep -h "resumed at tick" "$out/compose.log" >&2
-  grep -q "decision at tick" "$out/compose.log" && { echo "run-formation: a vehicle was declared lost" >&2; exit 1; }
+  # Loss decisions only: the coordinator prints every decision (phase changes too) as it takes it.
+  grep -Eq "decision at tick [0-9]+: .* lost, " "$out/compose.log" && { echo "run-formation: a vehicle was declared lost" >&2; exit 1; }
   for _ in $(seq 100); do  # the vehicles leave after the coordinator (at most a few seconds)
     [[ -z "$(docker ps -q --filter "label=com.docker.compose.project=$project")" ]] && break
     sleep 0.1
