@@ -17,3 +17,11 @@ add_custom_target(bench-messaging
   DEPENDS formsim-bench-messaging
   USES_TERMINAL
   COMMENT "Messaging round-trip benchmark (four pairings + ddsperf)")
+
+# Exclusive OWNERSHIP + liveliness takeover across vendors (docs/LOCKSTEP.md "Faults");
+# bench/messaging/ownership.sh runs the vendor matrix and prints the table.
+add_executable(formsim-bench-ownership ${CMAKE_CURRENT_SOURCE_DIR}/messaging/ownership.cpp)
+target_include_directories(formsim-bench-ownership PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(formsim-bench-ownership PRIVATE formsim::messaging formsim_messaging_testing CLI11::CLI11
+                                                      formsim_idl_fastdds formsim_idl_cyclonedds)
+formsim_warnings(formsim-bench-ownership)
