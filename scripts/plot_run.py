@@ -1,7 +1,12 @@
 #!/usr/bin/env python3
 """Plots of a formsim run, from its telemetry CSV files (like the figures of Santos).
 
-usage: plot_run.py OUT_DIR
+usage: plot_run.py [--jobs J] [--wait] OUT_DIR
+
+--jobs J draws the figures in up to J processes (forked after the imports; default 1). --wait
+imports and warms up first, then waits for a line "go" on standard input before reading OUT_DIR
+(formsim run starts it while the seeds run, so the interpreter's start-up is not on the critical
+path; end of input instead of "go": the run failed, nothing is drawn, exit 0).
 
 A Monte-Carlo (or sweep) output, OUT_DIR/seed-*/telemetry (OUT_DIR/<value>/seed-*/ for a sweep),
 gets overlays instead: OUT_DIR/plots/monte-carlo-*.png, every seed's trace thin with the 5/50/95 %
@@ -17,10 +22,13 @@ relative-attitude errors and target errors. Column names: scenarios/README.md ("
 <= 0 are not drawn: no floor), coordinator phase changes marked, series decimated to about
 MAX_POINTS points keeping each bucket's largest magnitude (a 6000 s run plots fast, in little memory).
 """
+import argparse
 import csv
 import glob
+import io
 import os
 import sys
+import traceback
 
 import matplotlib
 
@@ -205,11 +213,13 @@ def monte_carlo_runs(out):
 
 
 def monte_carlo_plots(out, groups):
-    """Per group, vehicle and metric: every seed's trace thin, and the 5/50/95 % envelope over the
-    seeds at each decimated point (each seed decimated on the same row buckets, its value the
-    bucket's largest magnitude, so the envelope is that of the per-bucket peaks); log axis."""
+    """The figures to draw, one task each: per group, vehicle and metric every seed's trace thin, and
+    the 5/50/95 % envelope over the seeds at each decimated point (each seed decimated on the same row
+    buckets, its value the bucket's largest magnitude, so the envelope is that of the per-bucket
+    peaks); log axis."""
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
+    tasks = []
     for group, seeds in groups.items():
         tag = "" if group == "." else group.replace(os.sep, "_") + "-"
         traces = {}  # (file, column) -> (t, [values per seed])
@@ -227,38 +237,118 @@ def monte_carlo_plots(out, groups):
                             runs.append(cols[c])
         labels = dict(MC_METRICS, max_pairwise_angle_deg="max pairwise angle [deg]")
         for (name, c), (t, runs) in sorted(traces.items()):
-            v = np.array(runs)
-            fig, ax = plt.subplots(figsize=(8, 4))
-            for r in v:
-                ax.plot(t, positive(r), lw=0.3, color="0.6", alpha=0.6)
-            with np.errstate(invalid="ignore"):
-                p5, p50, p95 = np.nanpercentile(np.where(v > 0, v, np.nan), [5, 50, 95], axis=0)
-            ax.fill_between(t, p5, p95, color="C0", alpha=0.3, lw=0, label="5–95 % of the seeds")
-            ax.plot(t, p50, color="C0", lw=1.2, label="median")
-            ax.plot([], [], lw=0.3, color="0.6", label=f"{len(v)} seeds")
-            ax.set_yscale("log")
-            ax.set_xlabel("time [s]")
-            who = "formation" if name == "formation" else "vehicle " + name[len("vehicle-"):]
-            ax.set_ylabel(labels[c])
-            ax.set_title(f"{who}{' (' + group + ')' if tag else ''}: Monte Carlo", fontsize=10)
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-            fig.tight_layout()
-            fig.savefig(os.path.join(plots, f"monte-carlo-{tag}{name}-{c.replace('_deg_s', '').replace('_deg', '')}.png"), dpi=110)
-            plt.close(fig)
-    return 0
+            tasks.append(lambda group=group, tag=tag, name=name, c=c, t=t, runs=runs, label=labels[c]:
+                         monte_carlo_figure(plots, group, tag, name, c, t, runs, label))
+    return tasks
+
+
+def percentiles_of_positive(v, qs):
+    """Per column of v (seeds x points), the percentiles qs of its positive values, with NumPy's
+    default linear interpolation (= np.nanpercentile of v with the others set to NaN, which loops
+    over the columns in Python: 10x slower); NaN where a column has none."""
+    x = np.sort(np.where(v > 0, v, np.inf), axis=0)  # the others sort last
+    n = np.count_nonzero(np.isfinite(x), axis=0)
+    cols = np.arange(x.shape[1])
+    out = []
+    for q in qs:
+        pos = (np.maximum(n, 1) - 1) * (q / 100.0)
+        lo = np.floor(pos).astype(int)
+        hi = np.minimum(lo + 1, np.maximum(n - 1, 0))
+        a, b = x[lo, cols], x[hi, cols]
+        with np.errstate(invalid="ignore"):
+            val = np.where(hi > lo, a + (b - a) * (pos - lo), a)
+        out.append(np.where(n > 0, val, np.nan))
+    return out
+
+
+def monte_carlo_figure(plots, group, tag, name, c, t, runs, label):
+    """One overlay: every seed thin, the 5/50/95 % envelope over the seeds, log axis."""
+    v = np.array(runs)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for r in v:
+        ax.plot(t, positive(r), lw=0.3, color="0.6", alpha=0.6)
+    p5, p50, p95 = percentiles_of_positive(v, (5, 50, 95))
+    ax.fill_between(t, p5, p95, color="C0", alpha=0.3, lw=0, label="5–95 % of the seeds")
+    ax.plot(t, p50, color="C0", lw=1.2, label="median")
+    ax.plot([], [], lw=0.3, color="0.6", label=f"{len(v)} seeds")
+    ax.set_yscale("log")
+    ax.set_xlabel("time [s]")
+    who = "formation" if name == "formation" else "vehicle " + name[len("vehicle-"):]
+    ax.set_ylabel(label)
+    ax.set_title(f"{who}{' (' + group + ')' if tag else ''}: Monte Carlo", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(plots, f"monte-carlo-{tag}{name}-{c.replace('_deg_s', '').replace('_deg', '')}.png"), dpi=110)
+    plt.close(fig)
+
+
+def draw_all(tasks, jobs):
+    """Runs the tasks (each draws and saves one figure) in up to `jobs` processes, forked after the
+    imports and the reads so that they share them: the figures are independent, and the Agg backend
+    holds no threads. Returns 0, or 1 if a figure failed (its traceback on stderr)."""
+    jobs = max(1, min(jobs, len(tasks)))
+    sys.stdout.flush()
+    sys.stderr.flush()
+    children = []
+    for k in range(1, jobs):
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                for task in tasks[k::jobs]:
+                    task()
+            except BaseException:  # noqa: B902 - reported, and the child's status says so
+                traceback.print_exc()
+                code = 1
+            sys.stderr.flush()
+            os._exit(code)
+        children.append(pid)
+    failed = False
+    try:
+        for task in tasks[0::jobs]:
+            task()
+    except Exception:
+        traceback.print_exc()
+        failed = True
+    for pid in children:
+        _, status = os.waitpid(pid, 0)
+        failed = failed or status != 0
+    return 1 if failed else 0
+
+
+def warm_up():
+    """Draws a throw-away log-axis figure in memory: the first figure of a process pays for loading
+    fonts and the tick-label (mathtext) machinery, about 0.15 s, and each decade's label 10^k is
+    parsed once per process (matplotlib caches it): here while the run still runs."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot([0.0, 1.0], [1e-15, 1e4], label="a")
+    ax.set_yscale("log")
+    ax.set_title("warm-up")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(io.BytesIO(), format="png", dpi=110)
+    plt.close(fig)
 
 
 def main():
-    if len(sys.argv) != 2:
-        print(__doc__.strip(), file=sys.stderr)
-        return 2
-    out = sys.argv[1]
+    parser = argparse.ArgumentParser(prog="plot_run.py", description=__doc__.strip().splitlines()[0])
+    parser.add_argument("out", metavar="OUT_DIR")
+    parser.add_argument("--jobs", type=int, default=1, help="processes that draw the figures (default 1)")
+    parser.add_argument("--wait", action="store_true", help='wait for "go" on standard input before reading OUT_DIR')
+    args = parser.parse_args()
+    if args.jobs < 1:
+        parser.error("--jobs: must be at least 1")
+    if args.wait:
+        warm_up()
+        if sys.stdin.readline().strip() != "go":
+            return 0  # the run did not finish: nothing to draw
+    out = args.out
     tel = os.path.join(out, "telemetry")
     if not os.path.isdir(tel):
         groups = monte_carlo_runs(out)
         if groups:
-            return monte_carlo_plots(out, groups)
+            return draw_all(monte_carlo_plots(out, groups), args.jobs)
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
     vehicles = sorted(glob.glob(os.path.join(tel, "vehicle-*.csv")))
@@ -269,6 +359,7 @@ def main():
     for path in vehicles:
         vid = os.path.basename(path)[len("vehicle-"):-len(".csv")]
         data[vid] = read(path)[1]
+    tasks = []
 
     # (file, column, y label, log scale, dashed comparison column)
     figures = [
@@ -277,7 +368,8 @@ def main():
         ("rate_estimation_error", "rate_est_error_deg_s", "rate estimation error [deg/s] (dashed: raw gyro)", True,
          "gyro_error_deg_s"),
     ]
-    for name, column, ylabel, log, dashed in figures:
+
+    def error_figure(name, column, ylabel, log, dashed):
         fig, ax = plt.subplots(figsize=(8, 4))
         drawn = []
         for vid, cols in data.items():
@@ -299,11 +391,14 @@ def main():
         fig.savefig(os.path.join(plots, f"{name}.png"), dpi=110)
         plt.close(fig)
 
+    for f in figures:
+        tasks.append(lambda f=f: error_figure(*f))
+
     def moving(cols, names):
         # a panel only for quantities that are not identically zero (and not all NaN)
         return [n for n in names if np.any(np.nan_to_num(np.asarray(cols[n])) != 0.0)]
 
-    for vid, cols in data.items():
+    def actuators_figure(vid, cols):
         wheels = moving(cols, [c for c in cols if c.startswith("wheel_speed_rpm_")])
         wheel_torques = moving(cols, [c for c in cols if c.startswith("wheel_torque_nm_")])
         thrusters = moving(cols, [c for c in cols if c.startswith("thruster_torque_")])
@@ -312,7 +407,7 @@ def main():
             drift = []
         panels = [p for p in (wheels, wheel_torques, thrusters, drift) if p]
         if not panels:
-            continue
+            return
         fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.6 * len(panels)), squeeze=False)
         row = 0
         for names, label in ((wheels, "wheel speed [rpm]"), (wheel_torques, "wheel torque [N·m]"),
@@ -333,13 +428,10 @@ def main():
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-actuators.png"), dpi=110)
         plt.close(fig)
 
-    for vid, cols in data.items():
-        sigma_envelopes(plots, vid, cols)
-
-    for vid, cols in data.items():  # opt-in [vehicle.disturbances]: |τ| of each environment torque
+    def disturbances_figure(vid, cols):  # opt-in [vehicle.disturbances]: |τ| of each environment torque
         torques = [c for c in ("srp_torque_nm", "drag_torque_nm", "dipole_torque_nm") if c in cols]
         if not torques:
-            continue
+            return
         fig, ax = plt.subplots(figsize=(8, 4))
         for c in torques:  # zero (SRP in the umbra) drawn at the floor of the log axis
             ax.plot(cols["t_s"], [max(v, 1e-12) for v in cols[c]], lw=0.8, label=c.replace("_torque_nm", ""))
@@ -352,9 +444,9 @@ def main():
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-disturbances.png"), dpi=110)
         plt.close(fig)
 
-    for vid, cols in data.items():  # opt-in [vehicle.magnetorquers]: body rate, dipole, field
+    def magnetic_figure(vid, cols):  # opt-in [vehicle.magnetorquers]: body rate, dipole, field
         if "dipole_x_a_m2" not in cols:
-            continue
+            return
         fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
         t = cols["t_s"]
         rate = np.degrees(np.sqrt(cols["w_true_x_rad_s"] ** 2 + cols["w_true_y_rad_s"] ** 2 + cols["w_true_z_rad_s"] ** 2))
@@ -379,6 +471,26 @@ def main():
         fig.savefig(os.path.join(plots, f"vehicle-{vid}-magnetic.png"), dpi=110)
         plt.close(fig)
 
+    for vid, cols in data.items():  # the opt-in figures only where their columns are
+        magnetic = [magnetic_figure] if "dipole_x_a_m2" in cols else []
+        disturbances = [disturbances_figure] if any(c.endswith("_torque_nm") and c[:3] in ("srp", "dra", "dip") for c in cols) else []
+        for figure in [actuators_figure, lambda v, c: sigma_envelopes(plots, v, c)] + disturbances + magnetic:
+            tasks.append(lambda figure=figure, vid=vid, cols=cols: figure(vid, cols))
+
+    def formation_figure(cols, marks, prefix, ylabel, name, names):
+        fig, ax = plt.subplots(figsize=(8, 4))
+        # pairwise angles span 177° -> 0.005°: a log axis like the errors
+        labels = ["vehicles " + n[len(prefix):].replace("_deg", "").replace("_", "-") if prefix != "target_error_"
+                  else "vehicle " + n[len(prefix):].replace("_deg", "") for n in names]
+        plot_columns(ax, cols["t_s"], cols, names, labels, log=True)
+        mark_events(ax, marks)
+        ax.legend(fontsize=7)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(ylabel)
+        fig.tight_layout()
+        fig.savefig(os.path.join(plots, f"{name}.png"), dpi=110)
+        plt.close(fig)
+
     formation = os.path.join(tel, "formation.csv")
     marks = phase_changes(tel)
     if os.path.exists(formation):
@@ -387,21 +499,9 @@ def main():
                                      ("relerr_", "relative attitude error [deg]", "relative_attitude_error"),
                                      ("target_error_", "true attitude to commanded target [deg]", "target_error")):
             names = [c for c in cols if c.startswith(prefix) and not np.all(np.isnan(cols[c]))]
-            if not names:
-                continue
-            fig, ax = plt.subplots(figsize=(8, 4))
-            # pairwise angles span 177° -> 0.005°: a log axis like the errors
-            labels = ["vehicles " + n[len(prefix):].replace("_deg", "").replace("_", "-") if prefix != "target_error_"
-                      else "vehicle " + n[len(prefix):].replace("_deg", "") for n in names]
-            plot_columns(ax, cols["t_s"], cols, names, labels, log=True)
-            mark_events(ax, marks)
-            ax.legend(fontsize=7)
-            ax.set_xlabel("time [s]")
-            ax.set_ylabel(ylabel)
-            fig.tight_layout()
-            fig.savefig(os.path.join(plots, f"{name}.png"), dpi=110)
-            plt.close(fig)
-    return 0
+            if names:
+                tasks.append(lambda f=(cols, marks, prefix, ylabel, name, names): formation_figure(*f))
+    return draw_all(tasks, args.jobs)
 
 
 if __name__ == "__main__":

@@ -2,10 +2,12 @@
 // sim::run_inprocess → sim::summarize → summary.json, a printed table, plots.
 #include "apps/formsim/run_command.hpp"
 
-#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -84,30 +86,108 @@ std::string default_python() {
   return "python3";
 }
 
-// Runs python plot_run.py OUT; returns its exit status (or -1 if it could not start).
+int jobs_or_cores(int jobs) {
+  return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// python plot_run.py --jobs J OUT as a child process. Started with `wait` before a run, the
+// interpreter's start-up (about 0.4 s, matplotlib's import) overlaps the run; it reads OUT only
+// when finish(true) sends "go" on its standard input. finish(false), or the destructor after an
+// exception, closes that input: the script exits without drawing.
+class Plotter {
+ public:
+  Plotter(const RunOptions& o, const std::string& out_dir, int jobs, bool wait) {
+    python_ = o.python.empty() ? default_python() : o.python;
+    script_ = o.plot_script.empty() ? data_file("plot_run.py").string() : o.plot_script;
+    if (!fs::is_regular_file(script_)) {
+      std::cerr << "formsim run: warning: no plots: plot script " << script_ << " not found (--plot-script)\n";
+      return;
+    }
+    std::vector<std::string> args = {python_, script_, "--jobs", std::to_string(std::max(1, jobs))};
+    if (wait) args.emplace_back("--wait");
+    args.push_back(out_dir);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int go[2] = {-1, -1};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (wait) {
+      if (pipe2(go, O_CLOEXEC) != 0) throw std::runtime_error(std::string("plots: pipe: ") + std::strerror(errno));
+      posix_spawn_file_actions_adddup2(&actions, go[0], STDIN_FILENO);  // the copy is not close-on-exec
+    }
+    const int rc = posix_spawnp(&pid_, python_.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (wait) close(go[0]);
+    if (rc != 0) {
+      if (wait) close(go[1]);
+      pid_ = -1;
+      std::cerr << "formsim run: warning: no plots: cannot start " << python_ << " (" << std::strerror(rc)
+                << "; --python)\n";
+      return;
+    }
+    go_ = go[1];
+  }
+  Plotter(const Plotter&) = delete;
+  Plotter& operator=(const Plotter&) = delete;
+  ~Plotter() { finish(false); }
+
+  // Lets the script draw (or not) and waits for it; its exit status, or -1 if it did not start.
+  int finish(bool draw) {
+    if (go_ >= 0) {
+      if (draw) {
+        // A script that died early (e.g. no matplotlib) has closed the pipe: EPIPE, not SIGPIPE.
+        struct sigaction ignore = {};
+        struct sigaction before = {};
+        ignore.sa_handler = SIG_IGN;
+        sigaction(SIGPIPE, &ignore, &before);
+        const ssize_t n = write(go_, "go\n", 3);
+        sigaction(SIGPIPE, &before, nullptr);
+        (void)n;  // a failed write shows as the script's exit status below
+      }
+      close(go_);
+      go_ = -1;
+    }
+    if (pid_ < 0) return -1;
+    int status = 0;
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
+    pid_ = -1;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    if (code != 0 && draw)
+      std::cerr << "formsim run: warning: " << python_ << " " << script_ << " exited with status " << code << "\n";
+    return code;
+  }
+
+ private:
+  std::string python_, script_;
+  pid_t pid_ = -1;
+  int go_ = -1;  // write end of the script's standard input (with `wait`)
+};
+
+// OUT/telemetry/ of a run, or OUT/seed-*/telemetry/ (OUT/<value>/seed-*/ for a sweep) of a Monte-Carlo set.
+bool has_telemetry(const fs::path& out) {
+  const auto is_dir = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_directory(p, ec);
+  };
+  const auto any_entry = [](const fs::path& dir, auto&& pred) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (pred(it->path())) return true;
+    return false;
+  };
+  const auto holds_seeds = [&](const fs::path& dir) {
+    return any_entry(dir, [&](const fs::path& p) {
+      return p.filename().string().rfind("seed-", 0) == 0 && is_dir(p / "telemetry");
+    });
+  };
+  return is_dir(out / "telemetry") || holds_seeds(out) ||
+         any_entry(out, [&](const fs::path& p) { return is_dir(p) && holds_seeds(p); });
+}
+
+// Draws the plots of a finished run (or Monte-Carlo set) in OUT; the script's exit status.
 int run_plots(const RunOptions& o, const std::string& out_dir) {
-  const std::string python = o.python.empty() ? default_python() : o.python;
-  const std::string script = o.plot_script.empty() ? data_file("plot_run.py").string() : o.plot_script;
-  if (!fs::is_regular_file(script)) {
-    std::cerr << "formsim run: warning: no plots: plot script " << script << " not found (--plot-script)\n";
-    return -1;
-  }
-  std::vector<std::string> args = {python, script, out_dir};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (rc != 0) {
-    std::cerr << "formsim run: warning: no plots: cannot start " << python << " (" << std::strerror(rc) << "; --python)\n";
-    return -1;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  if (code != 0) std::cerr << "formsim run: warning: " << python << " " << script << " exited with status " << code << "\n";
-  return code;
+  return Plotter(o, out_dir, jobs_or_cores(o.jobs), false).finish(true);
 }
 
 sim::Scenario load(const std::string& path, const std::vector<sim::ScenarioOverride>& overrides) {
@@ -213,22 +293,34 @@ void run(RunOptions o) {
     std::printf("outputs: %s/ (summary.json, telemetry/, plots/, logs/, stats/)\n", o.out.c_str());
     return;
   }
+  // With more than one job the plot script starts beside the run, so that its start-up overlaps
+  // it; with --jobs 1 it starts after (one process at a time).
+  const int jobs = jobs_or_cores(o.jobs);
+  const auto started_plotter = [&o, jobs] { return std::make_unique<Plotter>(o, o.out, jobs, true); };
   if (!many) {
+    std::unique_ptr<Plotter> plots = !o.no_plots && jobs > 1 ? started_plotter() : nullptr;
     const nlohmann::json s = run_one(sc, o.out, o.launcher.quiet, o.progress_interval_s);
     print_summary(s);
-    if (!o.no_plots) run_plots(o, o.out);
+    if (plots)
+      plots->finish(true);
+    else if (!o.no_plots)
+      run_plots(o, o.out);
     return;
   }
   plan.first_seed = sc.seed;
   plan.seeds = std::max(1, o.monte_carlo);
-  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool draws =
+      !o.no_plots && !sim::shard_cases(plan).empty();  // the seeds overlaid, with their 5/50/95 % envelope
+  std::unique_ptr<Plotter> plots = draws && jobs > 1 ? started_plotter() : nullptr;
   try {
     run_monte_carlo(plan, o.out, jobs, o.launcher.quiet, o.progress_interval_s);
   } catch (const sim::ScenarioError& e) {  // a sweep value the reader refuses
     throw std::invalid_argument(e.what());
   }
-  const std::vector<sim::MonteCarloCase> mine = sim::shard_cases(plan);
-  if (!o.no_plots && !mine.empty()) run_plots(o, o.out);  // the seeds overlaid, with their 5/50/95 % envelope
+  if (plots)
+    plots->finish(true);
+  else if (draws)
+    run_plots(o, o.out);
 }
 
 }  // namespace
@@ -243,7 +335,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--monte-carlo", o->monte_carlo,
                   "Run N seeds (seed, seed+1, ...) into OUT/seed-<N>/ and report mean, sigma, percentiles, worst seed")
       ->transform(cli::decimal_range(1, 100000));
-  cmd->add_option("--jobs,-j", o->jobs, "Runs at once for --monte-carlo/--sweep (default: the cores); hashes do not depend on it")
+  cmd->add_option("--jobs,-j", o->jobs,
+                  "Runs at once for --monte-carlo/--sweep, and processes drawing the plots (default: the cores); "
+                  "hashes do not depend on it")
       ->transform(cli::decimal_range(1, 1024));
   cmd->add_option("--set", o->sets, "KEY=VALUE: override a scenario key (TOML dotted path, vehicle.<id>.…), checked like the file")
       ->take_all()->allow_extra_args(false);
@@ -273,12 +367,18 @@ void add_run_command(CLI::App& app) {
 
   // formsim plot OUT: the same plots, re-drawn from a finished run's telemetry.
   auto p = std::make_shared<RunOptions>();
-  CLI::App* plot = app.add_subcommand("plot", "Re-draw the plots of a finished run (OUT/telemetry -> OUT/plots)");
-  plot->add_option("out", p->out, "The run's output folder (holds telemetry/)")->required();
+  CLI::App* plot =
+      app.add_subcommand("plot", "Re-draw the plots of a finished run or Monte-Carlo set (OUT/telemetry -> OUT/plots)");
+  plot->add_option("out", p->out,
+                   "The run's output folder (holds telemetry/, or seed-*/telemetry/ of a Monte-Carlo set or sweep)")
+      ->required();
+  plot->add_option("--jobs,-j", p->jobs, "Processes drawing the figures (default: the cores)")
+      ->transform(cli::decimal_range(1, 1024));
   plot->add_option("--python", p->python, "Python interpreter with matplotlib (default: the one found at build time)");
   plot->add_option("--plot-script", p->plot_script, "Plot script (default: plot_run.py beside this executable)");
   plot->callback([p] {
-    if (!fs::is_directory(fs::path(p->out) / "telemetry")) throw std::invalid_argument(p->out + ": no telemetry/ folder");
+    if (!has_telemetry(p->out))
+      throw std::invalid_argument(p->out + ": no telemetry/ folder (nor seed-*/telemetry/ of a Monte-Carlo set)");
     if (run_plots(*p, p->out) != 0) throw std::runtime_error("the plot script failed (see above)");
     std::printf("plots: %s/plots/\n", p->out.c_str());
   });

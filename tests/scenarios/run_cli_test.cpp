@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -106,6 +107,43 @@ TEST(RunCli, MonteCarloPlotsOverlayTheSeedsWithTheirEnvelope) {
   for (const char* f : {"plots/monte-carlo-vehicle-1-att_est_error.png", "plots/monte-carlo-vehicle-3-att_est_error.png",
                         "plots/monte-carlo-formation-max_pairwise_angle.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
+TEST(RunCli, PlotRedrawsAMonteCarloSetTheSameInParallelAsInOneProcess) {
+  // GIVEN a finished 3-seed Monte Carlo WHEN `formsim plot` re-draws it with --jobs 1 and --jobs 2
+  // THEN the overlays are the same files, byte for byte (the figures are independent; the parallel
+  // processes fork from one that has read every seed), and a folder without telemetry is bad input.
+  const fs::path out = work_dir() / "mc-replot";
+  fs::remove_all(out);
+  ASSERT_EQ(run({"run", scenario("mekf-vectors"), "--inprocess", "-q", "--no-plots", "--monte-carlo", "3", "--set",
+                 "duration_s=60", "--out", out.string()})
+                .status,
+            0);
+  std::map<std::string, std::string> drawn[2];
+  for (int jobs = 1; jobs <= 2; ++jobs) {
+    fs::remove_all(out / "plots");
+    const Result r = run({"plot", out.string(), "--jobs", std::to_string(jobs)});
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (const auto& f : fs::directory_iterator(out / "plots"))
+      drawn[jobs - 1][f.path().filename().string()] = slurp(f.path());
+  }
+  EXPECT_EQ(drawn[0].size(), 2u);  // attitude- and rate-estimation error overlays of vehicle 1
+  EXPECT_TRUE(drawn[0] == drawn[1]);
+  const Result none = run({"plot", (work_dir() / "no-such-run").string()});
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no telemetry/ folder"), std::string::npos) << none.err;
+}
+
+TEST(RunCli, AFailedSetStopsThePlotScriptStartedBesideIt) {
+  // GIVEN --jobs 2, where the plot script starts while the seeds run, WHEN the set fails (a sweep
+  // value the scenario reader refuses) THEN formsim exits 2 naming it, and the script draws nothing.
+  const fs::path out = work_dir() / "mc-failed";
+  fs::remove_all(out);
+  const Result r = run({"run", scenario("mekf-fast-variable-q"), "--inprocess", "-q", "--jobs", "2", "--monte-carlo",
+                        "2", "--sweep", "vehicle.1.estimator.process_noise=variable,bogus", "--out", out.string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "plots"));
 }
 
 TEST(RunCli, WritesTelemetrySummaryAndPlots) {
