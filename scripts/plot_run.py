@@ -505,4 +505,7 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)  # every figure is saved and closed: skip the interpreter's teardown (0.1 s of matplotlib)
