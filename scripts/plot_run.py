@@ -26,6 +26,7 @@ import argparse
 import csv
 import glob
 import io
+import multiprocessing
 import os
 import sys
 import traceback
@@ -66,6 +67,24 @@ def read(path, max_points=MAX_POINTS, keep=PLOTTED):
         pick[:, 0] = head[:, 0, 0]  # t_s: the bucket's first time
         data = np.vstack([pick, data[m:]]) if m < n else pick
     return header, {name: data[:, i] for i, name in enumerate(header)}
+
+
+def load(job):
+    """One read for parallel_map: ("table", path, max_points, keep) is read(path, max_points, keep);
+    ("phases", telemetry folder) is phase_changes(folder)."""
+    if job[0] == "phases":
+        return phase_changes(job[1])
+    return read(job[1], job[2], keep=job[3])
+
+
+def parallel_map(function, items, jobs):
+    """[function(item) for item in items], in up to `jobs` forked processes: parsing the CSV files is
+    most of a long run's plot time, and what comes back (decimated tables) is small to pickle."""
+    jobs = min(jobs, len(items))
+    if jobs <= 1:
+        return [function(item) for item in items]
+    with multiprocessing.get_context("fork").Pool(jobs) as pool:
+        return pool.map(function, items, chunksize=1)
 
 
 def compose(p, q):
@@ -212,7 +231,7 @@ def monte_carlo_runs(out):
     return groups
 
 
-def monte_carlo_plots(out, groups):
+def monte_carlo_plots(out, groups, jobs=1):
     """The figures to draw, one task each: per group, vehicle and metric every seed's trace thin, and
     the 5/50/95 % envelope over the seeds at each decimated point (each seed decimated on the same row
     buckets, its value the bucket's largest magnitude, so the envelope is that of the per-bucket
@@ -223,18 +242,20 @@ def monte_carlo_plots(out, groups):
     for group, seeds in groups.items():
         tag = "" if group == "." else group.replace(os.sep, "_") + "-"
         traces = {}  # (file, column) -> (t, [values per seed])
+        reads = []
         for seed in seeds:
             files = sorted(glob.glob(os.path.join(seed, "telemetry", "vehicle-*.csv")))
             formation = os.path.join(seed, "telemetry", "formation.csv")
             for path in files + ([formation] if os.path.exists(formation) else []):
                 name = os.path.basename(path)[:-4]
                 want = ("t_s",) + (("max_pairwise_angle_deg",) if name == "formation" else tuple(m for m, _ in MC_METRICS))
-                _, cols = read(path, MC_POINTS, keep=want)
-                for c in want[1:]:
-                    if c in cols and np.any(np.isfinite(cols[c])):
-                        t, runs = traces.setdefault((name, c), (cols["t_s"], []))
-                        if len(cols[c]) == len(t):  # a vehicle lost early in one seed: left out of the envelope
-                            runs.append(cols[c])
+                reads.append((name, want, ("table", path, MC_POINTS, want)))
+        for (name, want, _), (_, cols) in zip(reads, parallel_map(load, [r[2] for r in reads], jobs)):
+            for c in want[1:]:
+                if c in cols and np.any(np.isfinite(cols[c])):
+                    t, runs = traces.setdefault((name, c), (cols["t_s"], []))
+                    if len(cols[c]) == len(t):  # a vehicle lost early in one seed: left out of the envelope
+                        runs.append(cols[c])
         labels = dict(MC_METRICS, max_pairwise_angle_deg="max pairwise angle [deg]")
         for (name, c), (t, runs) in sorted(traces.items()):
             tasks.append(lambda group=group, tag=tag, name=name, c=c, t=t, runs=runs, label=labels[c]:
@@ -348,17 +369,19 @@ def main():
     if not os.path.isdir(tel):
         groups = monte_carlo_runs(out)
         if groups:
-            return draw_all(monte_carlo_plots(out, groups), args.jobs)
+            return draw_all(monte_carlo_plots(out, groups, args.jobs), args.jobs)
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
     vehicles = sorted(glob.glob(os.path.join(tel, "vehicle-*.csv")))
     if not vehicles:
         print(f"plot_run.py: no telemetry in {tel}", file=sys.stderr)
         return 1
-    data = {}
-    for path in vehicles:
-        vid = os.path.basename(path)[len("vehicle-"):-len(".csv")]
-        data[vid] = read(path)[1]
+    formation = os.path.join(tel, "formation.csv")
+    has_formation = os.path.exists(formation)
+    loaded = parallel_map(load, [("table", p, MAX_POINTS, PLOTTED) for p in vehicles] + [("phases", tel)] +
+                          ([("table", formation, MAX_POINTS, PLOTTED)] if has_formation else []), args.jobs)
+    data = {os.path.basename(p)[len("vehicle-"):-len(".csv")]: loaded[i][1] for i, p in enumerate(vehicles)}
+    marks = loaded[len(vehicles)]
     tasks = []
 
     # (file, column, y label, log scale, dashed comparison column)
@@ -491,10 +514,8 @@ def main():
         fig.savefig(os.path.join(plots, f"{name}.png"), dpi=110)
         plt.close(fig)
 
-    formation = os.path.join(tel, "formation.csv")
-    marks = phase_changes(tel)
-    if os.path.exists(formation):
-        _, cols = read(formation)
+    if has_formation:
+        cols = loaded[-1][1]
         for prefix, ylabel, name in (("angle_", "pairwise angle [deg]", "pairwise_angles"),
                                      ("relerr_", "relative attitude error [deg]", "relative_attitude_error"),
                                      ("target_error_", "true attitude to commanded target [deg]", "target_error")):
