@@ -76,11 +76,10 @@ namespace {
 double reading_sigma(const VectorReading& r) {
   return std::sqrt(0.5 * (r.sigma_azimuth_rad * r.sigma_azimuth_rad + r.sigma_elevation_rad * r.sigma_elevation_rad));
 }
-}  // namespace
 
-QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
-                                      const Vec3& earth_ref) {
-  VectorObservation obs[2];
+// The valid Sun and Earth readings as Wahba observations into obs[0..]; their count.
+std::size_t add_sun_and_earth(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
+                              const Vec3& earth_ref, WahbaWeighting weighting, VectorObservation* obs) {
   std::size_t n = 0;
   for (const auto* pair : {&sun, &earth}) {
     const VectorReading& r = *pair;
@@ -88,9 +87,17 @@ QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_
     if (!r.valid || !(sigma > 0.0)) continue;
     obs[n].b_body = body_direction(r);
     obs[n].r_ref = (pair == &sun) ? sun_ref : earth_ref;
-    obs[n].weight = wahba_weight(sigma, parameters_.weighting);
+    obs[n].weight = wahba_weight(sigma, weighting);
     ++n;
   }
+  return n;
+}
+}  // namespace
+
+QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_ref, const VectorReading& earth,
+                                      const Vec3& earth_ref) {
+  VectorObservation obs[2];
+  std::size_t n = add_sun_and_earth(sun, sun_ref, earth, earth_ref, parameters_.weighting, obs);
   if (n < 2) return QMethodResult{};  // one vector cannot fix three axes
   return update(obs, n);
 }
@@ -99,16 +106,7 @@ QMethodResult QMethodObserver::update(const VectorReading& sun, const Vec3& sun_
                                       const Vec3& earth_ref, const MagnetometerReading& magnetometer,
                                       const Vec3& field_ref) {
   VectorObservation obs[3];
-  std::size_t n = 0;
-  for (const auto* pair : {&sun, &earth}) {
-    const VectorReading& r = *pair;
-    const double sigma = reading_sigma(r);
-    if (!r.valid || !(sigma > 0.0)) continue;
-    obs[n].b_body = body_direction(r);
-    obs[n].r_ref = (pair == &sun) ? sun_ref : earth_ref;
-    obs[n].weight = wahba_weight(sigma, parameters_.weighting);
-    ++n;
-  }
+  std::size_t n = add_sun_and_earth(sun, sun_ref, earth, earth_ref, parameters_.weighting, obs);
   const double b = magnetometer.b_body_t.norm();
   if (magnetometer.valid && magnetometer.sigma_t > 0.0 && b > 0.0 && field_ref.allFinite()) {
     obs[n].b_body = magnetometer.b_body_t;
