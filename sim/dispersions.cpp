@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "environment/constants.hpp"
@@ -29,6 +30,8 @@ enum class Quantity : std::uint32_t {
   kWheelFriction,
   kBeaconNoise,
   kFormationOffset,
+  kStarTrackerMisalignment,
+  kGyroMisalignment,
 };
 
 vehicle::Rng stream(const Scenario& sc, VehicleId id, Quantity q) {
@@ -81,9 +84,9 @@ Mat3 draw_inertia(const Scenario& sc, const VehicleSpec& v) {
                                                      " in 100 draws: the inertia dispersions are too wide");
 }
 
-// Sensor misalignments, wheel friction and the LOS sensor's noise: the truth changes, what the
-// vehicle believes (the mounting its readings state, the friction its wheel driver compensates, the
-// σ_m of its LOS covariance) stays nominal.
+// Sensor misalignments (Sun and horizon sensor, star tracker, gyro), wheel friction and the LOS
+// sensor's noise: the truth changes, what the vehicle believes (the mounting its readings state,
+// the friction its wheel driver compensates, the σ_m of its LOS covariance) stays nominal.
 void disperse_sensors_and_wheels(const Scenario& sc, VehicleSpec& v, nlohmann::json& r) {
   const DispersionSpec& d = sc.dispersions;
   vehicle::PlantParams& p = v.plant;
@@ -98,6 +101,18 @@ void disperse_sensors_and_wheels(const Scenario& sc, VehicleSpec& v, nlohmann::j
     const Vec3 s = sun / environment::kDegToRad, h = horizon / environment::kDegToRad;
     r["sensor_misalignment_deg"] = {{"sun", {s.x(), s.y(), s.z()}}, {"horizon", {h.x(), h.y(), h.z()}}};
   }
+  const auto misalign = [&](double sigma_deg, Quantity q, std::optional<vehicle::Quaternion>& misalignment,
+                            const char* key) {
+    if (!(sigma_deg > 0.0)) return;
+    vehicle::Rng rng = stream(sc, v.id, q);
+    const Vec3 a = gaussian3(rng, sigma_deg * environment::kDegToRad);
+    misalignment = vehicle::from_rotation_vector(a);
+    const Vec3 deg = a / environment::kDegToRad;
+    r[key] = {deg.x(), deg.y(), deg.z()};
+  };
+  misalign(d.star_tracker_misalignment_deg, Quantity::kStarTrackerMisalignment, p.star_tracker.misalignment,
+           "star_tracker_misalignment_deg");
+  misalign(d.gyro_misalignment_deg, Quantity::kGyroMisalignment, p.gyro.misalignment, "gyro_misalignment_deg");
   if (d.wheel_friction_percent > 0.0) {
     vehicle::Rng rng = stream(sc, v.id, Quantity::kWheelFriction);
     const double coulomb = scale(rng, d.wheel_friction_percent);
@@ -173,9 +188,10 @@ nlohmann::json disperse_vehicle(const Scenario& sc, VehicleSpec& v) {
 }  // namespace
 
 bool DispersionSpec::any() const {
-  return inertia_percent > 0.0 || inertia_product_kg_m2 > 0.0 || initial_attitude_deg > 0.0 || initial_rate_deg_s > 0.0 ||
-         sensor_noise_percent > 0.0 || thruster_magnitude_percent > 0.0 || sensor_misalignment_deg > 0.0 ||
-         wheel_friction_percent > 0.0 || beacon_noise_percent > 0.0 || formation_offset_m > 0.0;
+  return inertia_percent > 0.0 || inertia_product_kg_m2 > 0.0 || initial_attitude_deg > 0.0 ||
+         initial_rate_deg_s > 0.0 || sensor_noise_percent > 0.0 || thruster_magnitude_percent > 0.0 ||
+         sensor_misalignment_deg > 0.0 || wheel_friction_percent > 0.0 || beacon_noise_percent > 0.0 ||
+         formation_offset_m > 0.0 || star_tracker_misalignment_deg > 0.0 || gyro_misalignment_deg > 0.0;
 }
 
 DispersionSpec read_dispersions(const TableReader& root) {
@@ -189,6 +205,8 @@ DispersionSpec read_dispersions(const TableReader& root) {
   d.sensor_noise_percent = percent(*t, "sensor_noise_percent", 30.0);
   d.thruster_magnitude_percent = percent(*t, "thruster_magnitude_percent", 30.0);
   d.sensor_misalignment_deg = sigma(*t, "sensor_misalignment_deg", 10.0);
+  d.star_tracker_misalignment_deg = sigma(*t, "star_tracker_misalignment_deg", 10.0);
+  d.gyro_misalignment_deg = sigma(*t, "gyro_misalignment_deg", 10.0);
   d.wheel_friction_percent = percent(*t, "wheel_friction_percent", 30.0);
   d.beacon_noise_percent = percent(*t, "beacon_noise_percent", 30.0);
   d.formation_offset_m = sigma(*t, "formation_offset_m", 1e4);

@@ -10,6 +10,8 @@
 //   sensor_noise_percent = 10      # σ of the Sun, horizon, star-tracker sensors and the gyro (σ_v, σ_u)
 //   thruster_magnitude_percent = 3 # T_max
 //   sensor_misalignment_deg = 0.1  # Sun and horizon sensor axes: δq(a) ⊗ q_sensor_body, a ~ N(0, σ² I)
+//   star_tracker_misalignment_deg = 0.02  # tracker axes δq(a) ⊗ body: each reading off by δq(a)
+//   gyro_misalignment_deg = 0.05   # gyro axes: it reads A(δq(a)) ω
 //   wheel_friction_percent = 10    # Coulomb M_c and viscous f (eq. 7), each its own factor
 //   beacon_noise_percent = 10      # σ_m of the LOS (beacon) sensor, eq. 57
 //   formation_offset_m = 2         # initial position r_eci + N(0, (2 m)² I), velocity kept

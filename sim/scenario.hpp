@@ -141,6 +141,8 @@ struct DispersionSpec {
   double wheel_friction_percent = 0.0;      // Coulomb and viscous friction × (1 + σ/100 g) each (truth)
   double beacon_noise_percent = 0.0;        // the LOS sensor's σ_m × (1 + σ/100 g) (truth)
   double formation_offset_m = 0.0;          // initial position + σ g per ECI axis (velocity kept)
+  double star_tracker_misalignment_deg = 0.0;  // star tracker axes rotated by σ per axis (truth)
+  double gyro_misalignment_deg = 0.0;          // gyro axes rotated by σ per axis (truth)
   bool any() const;
 };
 

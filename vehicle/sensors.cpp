@@ -119,7 +119,8 @@ StarTrackerReading StarTracker::measure(const Quaternion& q_body_eci) {
   const double az = rng_.gaussian(sigma_axis_);
   StarTrackerReading r;
   r.valid = true;
-  r.q_body_eci = compose(small_angle_quaternion(Vec3(ax, ay, az)), q_body_eci).normalized();  // eq. 2
+  const Quaternion q_seen = p_.misalignment ? compose(*p_.misalignment, q_body_eci) : q_body_eci;
+  r.q_body_eci = compose(small_angle_quaternion(Vec3(ax, ay, az)), q_seen).normalized();  // eq. 2
   r.sigma_per_axis_rad = sigma_axis_;
   return r;
 }
@@ -175,7 +176,8 @@ GyroReading Gyro::measure(const Vec3& w_body_rad_s) {
   for (int i = 0; i < 3; ++i) n_v[i] = rng_.gaussian(p_.sigma_v_rad_s);
   GyroReading r;
   r.valid = true;
-  r.w_body_rad_s = w_body_rad_s + n_v + beta_ + p_.constant_bias_rad_s;  // eq. 4 + constant drift
+  const Vec3 w_seen = p_.misalignment ? Vec3(attitude_matrix(*p_.misalignment) * w_body_rad_s) : w_body_rad_s;
+  r.w_body_rad_s = w_seen + n_v + beta_ + p_.constant_bias_rad_s;  // eq. 4 + constant drift
   r.sigma_rate_rad_s = p_.sigma_v_rad_s;
   for (int i = 0; i < 3; ++i) beta_[i] += rng_.gaussian(walk_step_);     // ∫ n_u dτ over one Ts
   return r;

@@ -99,6 +99,9 @@ struct StarTrackerParams {
   // angle from the boresight to the Sun, to the Earth's limb (negative: inside the disk) or to the
   // Moon is below the cone's half angle.
   Vec3 boresight_body = Vec3::UnitZ();
+  // Truth only: the tracker's axes are δq̄ ⊗ the body's, while the vehicle takes its readings for
+  // the body's attitude: every reading carries the constant error δq̄ (q̄_m = δq̄(a) ⊗ δq̄ ⊗ q̄_true).
+  std::optional<Quaternion> misalignment;
   double sun_exclusion_rad = 0.0;
   double earth_exclusion_rad = 0.0;
   double moon_exclusion_rad = 0.0;
@@ -147,6 +150,8 @@ struct GyroParams {
   double sample_period_s = 0.1;                          // Ts of the σ values above
   Vec3 constant_bias_rad_s = Vec3::Zero();               // b_const (§VIII: 1e-5 [1, −2, −7])
   Vec3 initial_random_walk_rad_s = Vec3::Zero();         // β_0
+  // Truth only: the gyro's axes are rotated from the body's by δq̄: it measures A(δq̄) ω_true.
+  std::optional<Quaternion> misalignment;
 };
 
 class Gyro {

@@ -150,6 +150,37 @@ TEST(Dispersions, MisalignmentFrictionBeaconNoiseAndFormationOffsetDisperseTheTr
   EXPECT_EQ(alone["1"]["sensor_misalignment_deg"], all["1"]["sensor_misalignment_deg"]);
 }
 
+TEST(Dispersions, StarTrackerAndGyroMisalignmentsAreDrawnPerSeedAndRecorded) {
+  // GIVEN star-tracker misalignments of 0.02° and gyro misalignments of 0.05° (1σ per axis), 4000 seeds
+  const Scenario sc = with("star_tracker_misalignment_deg = 0.02\ngyro_misalignment_deg = 0.05\n");
+  std::vector<double> tracker_x, gyro_z;
+  for (std::uint64_t seed = 0; seed < 4000; ++seed) {
+    nlohmann::json r;
+    const vehicle::PlantParams& p = disperse(seeded(sc, seed), r).vehicle(1).plant;
+    // THEN each is a rotation of the truth's axes, the record is the draw (round trip ~1e-16 relative)
+    const vehicle::Vec3 t = vehicle::rotation_vector(*p.star_tracker.misalignment) / environment::kDegToRad;
+    const vehicle::Vec3 g = vehicle::rotation_vector(*p.gyro.misalignment) / environment::kDegToRad;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(r["1"]["star_tracker_misalignment_deg"][k].get<double>(), t[k], 1e-12);
+      EXPECT_NEAR(r["1"]["gyro_misalignment_deg"][k].get<double>(), g[k], 1e-12);
+    }
+    tracker_x.push_back(t.x());
+    gyro_z.push_back(g.z());
+  }
+  expect_spread(tracker_x, 0.02);
+  expect_spread(gyro_z, 0.05);
+  // AND the same seed draws the same, and other keys do not move these draws (own streams)
+  nlohmann::json a, b, alone;
+  disperse(seeded(sc, 7), a);
+  disperse(seeded(sc, 7), b);
+  EXPECT_EQ(a, b);
+  disperse(seeded(with("gyro_misalignment_deg = 0.05\nsensor_misalignment_deg = 0.1\n"), 7), alone);
+  EXPECT_EQ(alone["1"]["gyro_misalignment_deg"], a["1"]["gyro_misalignment_deg"]);
+  EXPECT_EQ(error_of("gyro_misalignment_deg = 11\n")
+                .rfind("d.toml:7: dispersions.gyro_misalignment_deg: must be a 1-sigma value", 0),
+            0u);
+}
+
 TEST(Dispersions, UnknownIllTypedAndOutOfRangeKeysAreErrors) {
   EXPECT_EQ(error_of("inertia_percnt = 5\n"),
             "d.toml:7: dispersions.inertia_percnt: unknown key (did you mean inertia_percent? See scenarios/README.md for the format)");

@@ -165,6 +165,37 @@ TEST(Sensors, StarTrackerTotalAngleRmsIsTable3) {
   }
 }
 
+TEST(Sensors, MisalignedStarTrackerAndGyroReadTheRotatedAttitudeAndRate) {
+  // GIVEN a star tracker and a gyro whose axes are rotated by δq̄ (0.5° about body y) from the body's
+  const double angle = 0.5 * kDeg;
+  const Quaternion dq = from_rotation_vector(Vec3(0.0, angle, 0.0));
+  StarTrackerParams sp;
+  sp.misalignment = dq;
+  StarTracker tracker(sp, stream(NoiseStream::kStarTracker));
+  GyroParams gp;
+  gp.sigma_v_rad_s = 0.0;
+  gp.sigma_u_rad_s2 = 0.0;
+  gp.misalignment = dq;
+  Gyro gyro(gp, stream(NoiseStream::kGyro));
+  // THEN the tracker's error δq̄_m ⊗ q̄_true⁻¹ averages to δq̄: its rotation vector's mean is
+  // (0, 0.5°, 0) within 5σ/√n per axis (the white error of eq. 2 around it is σ_ST/√3 per axis)
+  std::vector<double> ax[3];
+  for (int i = 0; i < kSamples; ++i) {
+    const Vec3 a = rotation_vector(compose(tracker.measure(kAttitude).q_body_eci, inverse(kAttitude)));
+    for (int k = 0; k < 3; ++k) ax[k].push_back(a[k]);
+  }
+  const Vec3 want = rotation_vector(dq);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs(moments(ax[k]).mean - want[k]), 5.0 * tracker.sigma_per_axis_rad() / std::sqrt(kSamples)) << k;
+  // AND the noise-free gyro reads ω rotated by 0.5° about y: |ω| kept, the y component kept, and
+  // the angle to ω is 0.5° for an ω perpendicular to y (to round-off of the rotation, 1e-12)
+  const Vec3 w(0.01, 0.0, -0.02);
+  const Vec3 m = gyro.measure(w).w_body_rad_s;
+  EXPECT_NEAR(m.norm(), w.norm(), 1e-15);
+  EXPECT_EQ(m.y(), 0.0);
+  EXPECT_NEAR(std::acos(m.dot(w) / (m.norm() * w.norm())), angle, 1e-12);
+}
+
 TEST(Sensors, GyroWhiteNoiseAndConstantDriftSign) {
   GyroParams p;
   p.sigma_u_rad_s2 = 0.0;  // no random walk: the error is n_v + b_const
