@@ -156,7 +156,8 @@ TEST(Dispersions, StarTrackerAndGyroMisalignmentsAreDrawnPerSeedAndRecorded) {
   std::vector<double> tracker_x, gyro_z;
   for (std::uint64_t seed = 0; seed < 4000; ++seed) {
     nlohmann::json r;
-    const vehicle::PlantParams& p = disperse(seeded(sc, seed), r).vehicle(1).plant;
+    const Scenario d = disperse(seeded(sc, seed), r);
+    const vehicle::PlantParams& p = d.vehicle(1).plant;
     // THEN each is a rotation of the truth's axes, the record is the draw (round trip ~1e-16 relative)
     const vehicle::Vec3 t = vehicle::rotation_vector(*p.star_tracker.misalignment) / environment::kDegToRad;
     const vehicle::Vec3 g = vehicle::rotation_vector(*p.gyro.misalignment) / environment::kDegToRad;
